@@ -90,10 +90,11 @@ test: unit cli-test fuzz-replay lint-man
 unit: $(TEST_BIN)
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; $$t; done
 
+# every end-to-end script in tests/cli (lib.sh is their shared helpers)
+CLI_TESTS := $(filter-out tests/cli/lib.sh,$(wildcard tests/cli/*.sh))
+
 cli-test: $(ENVMAP)
-	@sh tests/cli/run.sh ./$(ENVMAP)
-	@sh tests/cli/convert.sh ./$(ENVMAP)
-	@sh tests/cli/bake.sh ./$(ENVMAP)
+	@set -e; for t in $(CLI_TESTS); do sh $$t ./$(ENVMAP); done
 
 lint-man: | deps
 	@mandoc -Tlint -Wwarning man/envmap.1 && echo "man/envmap.1: mandoc -Tlint clean"
