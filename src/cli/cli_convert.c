@@ -75,7 +75,7 @@ static int convert_one(struct convert *c, const char *in)
 		em_error("'%s': output path too long", c->out.path);
 		return EM_EXIT_FAIL;
 	}
-	struct cli_map m;
+	struct cli_map m = { 0 };
 	int rc = cli_map_load(&m, in, c->from, &c->rd, c->ro.filter == EM_FILTER_AREA);
 	if (rc)
 		return rc;

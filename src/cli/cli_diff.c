@@ -69,7 +69,7 @@ int cli_diff(int argc, char **argv)
 	if (cli_parse_double(num, &tv) != EM_OK || (!db && tv < 0))
 		return cli_usage_error("diff", "'%s': tolerance is NdB (PSNR) or a "
 				       "non-negative RMSE", tol);
-	struct cli_map m[2];
+	struct cli_map m[2] = { { 0 }, { 0 } };
 	struct em_read_opts ro;
 	em_read_opts_init(&ro);
 	for (int k = 0; k < 2; k++) {

@@ -244,7 +244,7 @@ int cli_lookup(int argc, char **argv)
 	struct cli_parser p;
 	const char *arg, *layout_name = NULL, *size_arg = NULL, *from = NULL;
 	const char *map_path = NULL, *filter_name = NULL;
-	struct cli_map map;
+	struct cli_map map = { 0 };
 	int id;
 	struct lookup *lk = calloc(1, sizeof *lk);
 	char **words = calloc((size_t)argc + 1, sizeof *words);
