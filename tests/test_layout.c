@@ -505,6 +505,68 @@ static void layout_dir_to_pos__fast_path_matches_exact_every_layout(void **state
 	}
 }
 
+/* The resampler's row path is the per-texel mapping: every texel of every
+ * layout at small sizes, runs starting anywhere (across cells, off the
+ * image) and of every length. */
+static void layout_texel_row__matches_per_texel_every_layout(void **state)
+{
+	(void)state;
+	enum { MAXW = 6 * 9 + 4 };
+	struct em_vec3 dirs[MAXW];
+	double sa[MAXW];
+	bool ok[MAXW];
+	ALL_LAYOUTS(l) {
+		for (int n = em_layout_min_size(l); n <= 9; n++) {
+			struct em_layout_geom g = geom(l, n);
+			for (int row = -1; row <= g.height; row++)
+				for (int c0 = -2; c0 < g.width + 2; c0++)
+				for (int k = 0; k < 6; k++) {
+					int lens[6] = { 1, 2, n, n + 1, g.width - c0, g.width + 2 - c0 };
+					int len = lens[k];
+					if (len < 1 || len > MAXW)
+						continue;
+					em_layout_texel_row(&g, c0, row, len, dirs, sa, ok);
+					for (int i = 0; i < len; i++) {
+						struct em_vec3 d;
+						bool want = em_layout_texel_to_dir(&g, c0 + i, row, &d);
+						if (ok[i] != want)
+							fail_msg("%s %d: texel (%d, %d): row says %d", em_layout_name(l),
+								 n, c0 + i, row, ok[i]);
+						if (!want)
+							continue;
+						double s1 = em_layout_texel_solid_angle(&g, c0 + i + 0.5, row + 0.5);
+						assert_near(dirs[i].x, d.x, 1e-15);
+						assert_near(dirs[i].y, d.y, 1e-15);
+						assert_near(dirs[i].z, d.z, 1e-15);
+						assert_near(sa[i], s1, 1e-12 * s1);
+					}
+				}
+		}
+	}
+}
+
+/* The batch is the single call, bit for bit. */
+static void layout_dir_to_pos_n__is_the_single_call_every_layout(void **state)
+{
+	(void)state;
+	enum { N = 1000 };
+	static struct em_vec3 d[N];
+	static double x[N], y[N];
+	for (int i = 0; i < N; i++) {
+		d[i] = random_dir();
+		assert_true(em_vec3_normalize(&d[i]));
+	}
+	ALL_LAYOUTS(l) {
+		struct em_layout_geom g = geom(l, 1000);
+		em_layout_dir_to_pos_n(&g, N, d, x, y);
+		for (int i = 0; i < N; i++) {
+			double x1, y1;
+			em_layout_dir_to_pos(&g, d[i], &x1, &y1);
+			assert_true(x[i] == x1 && y[i] == y1);
+		}
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -523,6 +585,8 @@ int main(void)
 		cmocka_unit_test(layout_latlong__wraps_in_longitude),
 		cmocka_unit_test(layout_octahedral__border_folds_onto_itself),
 		cmocka_unit_test(layout_dir_to_pos__fast_path_matches_exact_every_layout),
+		cmocka_unit_test(layout_texel_row__matches_per_texel_every_layout),
+		cmocka_unit_test(layout_dir_to_pos_n__is_the_single_call_every_layout),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -78,16 +78,21 @@ bool em_layout_pos_to_dir(const struct em_layout_geom *g, double x,
 bool em_layout_texel_to_dir(const struct em_layout_geom *g, int col,
 			    int row, struct em_vec3 *dir);
 
-/* Texel (col, row): its centre's unit direction and, when sa is not NULL,
- * its solid angle (as em_layout_texel_solid_angle); false as above. One
- * call for what the resampler needs of every target texel. */
-bool em_layout_texel(const struct em_layout_geom *g, int col, int row,
-		     struct em_vec3 *dir, double *sa);
+/* Texels col0 .. col0 + n - 1 of `row`: for each, ok[i] as
+ * em_layout_texel_to_dir returns, and where true its centre's unit
+ * direction dirs[i] and, when sa is not NULL, its solid angle sa[i] (as
+ * em_layout_texel_solid_angle). What the resampler needs of a run of
+ * target texels, in one call. */
+void em_layout_texel_row(const struct em_layout_geom *g, int col0, int row,
+			 int n, struct em_vec3 *dirs, double *sa, bool *ok);
 
 /* Continuous image position of a UNIT direction, without the checks and
  * the nearest texel of em_layout_dir_to_loc: the samplers' fast path. */
 void em_layout_dir_to_pos(const struct em_layout_geom *g, struct em_vec3 unit,
 			  double *x, double *y);
+/* em_layout_dir_to_pos for n directions, into x[i], y[i]. */
+void em_layout_dir_to_pos_n(const struct em_layout_geom *g, int n,
+			    const struct em_vec3 *unit, double *x, double *y);
 
 /* Where direction dir (any length) lands. EM_ERR_DIRECTION for a zero,
  * NaN or infinite vector (then *loc is untouched). */

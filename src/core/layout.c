@@ -66,7 +66,7 @@ static const struct cube_place place_exr_cube[6] = {
  * time. Printed coordinates (em_layout_dir_to_loc) use libm. The odd
  * polynomial in t = min / max is a least-squares fit of atan on [0, 1]
  * (Chebyshev nodes; max error measured 6.3e-9). */
-static double fast_atan2(double y, double x)
+static inline double fast_atan2(double y, double x)
 {
 	static const double c[9] = {
 		0.9999999077867757, -0.3333266926533552, 0.19986699603279906,
@@ -89,7 +89,7 @@ static double fast_atan2(double y, double x)
 	return copysign(p, y);
 }
 
-static double atan2_of(bool fast, double y, double x)
+static inline double atan2_of(bool fast, double y, double x)
 {
 	return fast ? fast_atan2(y, x) : atan2(y, x);
 }
@@ -177,8 +177,9 @@ static bool latlong_to_dir(const struct em_layout_geom *g, double x,
 	return true;
 }
 
-static void latlong_from_dir(const struct em_layout_geom *g, struct em_vec3 d,
-			     struct em_layout_loc *loc, bool fast)
+static inline void latlong_from_dir(const struct em_layout_geom *g,
+				    struct em_vec3 d, struct em_layout_loc *loc,
+				    bool fast)
 {
 	double phi = atan2_of(fast, d.x, d.z);
 	/* asin(y) for a unit vector, well conditioned at the poles */
@@ -525,38 +526,67 @@ double em_layout_texel_solid_angle(const struct em_layout_geom *g, double x,
 	return 0.0;
 }
 
-bool em_layout_texel(const struct em_layout_geom *g, int col, int row,
-		     struct em_vec3 *dir, double *sa)
+/* Face whose cell is (cx, cy), or -1 for an empty cell. */
+static int face_in_cell(const struct layout_def *d, int cx, int cy)
+{
+	for (int f = 0; f < EM_FACE_COUNT; f++)
+		if (d->cube[f].cx == cx && d->cube[f].cy == cy)
+			return f;
+	return -1;
+}
+
+/* GL cube layouts, one row of one cell: the face table's direction is
+ * C + a U + b V in a = 2s - 1, b = 2t - 1 (exact: C, U, V are axes), so a
+ * texel costs multiplications and one square root. */
+static void cube_cell_row(const struct em_layout_geom *g, int f, int xf,
+			  int c0, int n, double t, struct em_vec3 *dirs,
+			  double *sa)
+{
+	struct em_vec3 c = em_cube_face_to_dir((enum em_face)f, 0.5, 0.5);
+	struct em_vec3 u = em_vec3_sub(em_cube_face_to_dir((enum em_face)f, 1.0, 0.5), c);
+	struct em_vec3 v = em_vec3_sub(em_cube_face_to_dir((enum em_face)f, 0.5, 1.0), c);
+	double inv = g->inv_size, k4 = 4.0 * inv * inv;
+	for (int i = 0; i < n; i++) {
+		double s = (c0 + i + 0.5) * inv, tt = t;
+		apply_xform(xf, &s, &tt);
+		double a = 2.0 * s - 1.0, b = 2.0 * tt - 1.0;
+		struct em_vec3 r = em_vec3(c.x + a * u.x + b * v.x,
+					   c.y + a * u.y + b * v.y,
+					   c.z + a * u.z + b * v.z);
+		double k = 1.0 / sqrt(em_vec3_dot(r, r));
+		dirs[i] = em_vec3_scale(r, k);
+		if (sa) /* (2 / N)^2 / q^(3/2) */
+			sa[i] = k4 * k * k * k;
+	}
+}
+
+void em_layout_texel_row(const struct em_layout_geom *g, int col0, int row,
+			 int n, struct em_vec3 *dirs, double *sa, bool *ok)
 {
 	const struct layout_def *d = def_of(g->layout);
-	double x = col + 0.5, y = row + 0.5;
-	if (!d || !d->cube || d->endpoint) {
-		if (!em_layout_pos_to_dir(g, x, y, dir))
-			return false;
-		if (sa)
-			*sa = em_layout_texel_solid_angle(g, x, y);
-		return true;
+	if (!d || !d->cube || d->endpoint || row < 0 || row >= g->height ||
+	    col0 < 0 || n > g->width - col0) {
+		for (int i = 0; i < n; i++) {
+			double x = col0 + i + 0.5, y = row + 0.5;
+			ok[i] = em_layout_pos_to_dir(g, x, y, &dirs[i]);
+			if (ok[i] && sa)
+				sa[i] = em_layout_texel_solid_angle(g, x, y);
+		}
+		return;
 	}
-	/* The resampler's per-texel path for GL cube layouts: integer cells,
-	 * multiplications, one square root. */
-	if (col < 0 || row < 0 || col >= g->width || row >= g->height)
-		return false;
-	int n = g->size, cx = col / n, cy = row / n;
-	for (int f = 0; f < EM_FACE_COUNT; f++) {
-		const struct cube_place *p = &d->cube[f];
-		if (p->cx != cx || p->cy != cy)
-			continue;
-		double s = (col - cx * n + 0.5) * g->inv_size;
-		double t = (row - cy * n + 0.5) * g->inv_size;
-		apply_xform(p->xf, &s, &t);
-		struct em_vec3 r = em_cube_face_to_dir((enum em_face)f, s, t);
-		double q = em_vec3_dot(r, r), k = 1.0 / sqrt(q);
-		*dir = em_vec3_scale(r, k);
-		if (sa) /* (2 / N)^2 / q^(3/2) */
-			*sa = 4.0 * g->inv_size * g->inv_size * k * k * k;
-		return true;
+	int size = g->size, cy = row / size;
+	double t = (row - cy * size + 0.5) * g->inv_size;
+	for (int i = 0; i < n;) {
+		int cx = (col0 + i) / size, c0 = col0 + i - cx * size;
+		int m = size - c0 < n - i ? size - c0 : n - i;
+		int f = face_in_cell(d, cx, cy);
+		for (int k = 0; k < m; k++)
+			ok[i + k] = f >= 0;
+		if (f >= 0)
+			cube_cell_row(g, f, d->cube[f].xf, c0, m, t, dirs + i,
+				      sa ? sa + i : NULL);
+		i += m;
 	}
-	return false;
 }
 
 void em_layout_dir_to_pos(const struct em_layout_geom *g, struct em_vec3 unit,
@@ -573,4 +603,21 @@ void em_layout_dir_to_pos(const struct em_layout_geom *g, struct em_vec3 unit,
 	d->from_dir(g, unit, &loc, true);
 	*x = loc.x;
 	*y = loc.y;
+}
+
+void em_layout_dir_to_pos_n(const struct em_layout_geom *g, int n,
+			    const struct em_vec3 *unit, double *x, double *y)
+{
+	struct em_layout_loc loc;
+	if (g->layout != EM_LAYOUT_LATLONG) {
+		for (int i = 0; i < n; i++)
+			em_layout_dir_to_pos(g, unit[i], &x[i], &y[i]);
+		return;
+	}
+	/* the common source: inlined, no calls per direction */
+	for (int i = 0; i < n; i++) {
+		latlong_from_dir(g, unit[i], &loc, true);
+		x[i] = loc.x;
+		y[i] = loc.y;
+	}
 }

@@ -8,6 +8,7 @@
 
 #define CHUNK 256
 #define MAX_SUB 8
+#define SUBCAP 1024 /* sub-samples per call, >= MAX_SUB^2 */
 #define PI 3.14159265358979323846
 
 static void image_radiance(const void *ctx, int n, const struct em_vec3 *dirs,
@@ -74,13 +75,19 @@ void em_mirror(double m[3][3], int axis)
 		m[i][axis] = -m[i][axis];
 }
 
+/* A thread's scratch: small enough (about 64 KiB) for the allocator to
+ * reuse between calls instead of mapping fresh pages each band. */
 struct work {
-	struct em_vec3 dirs[CHUNK * (MAX_SUB * MAX_SUB + 1)];
-	float fp[CHUNK * (MAX_SUB * MAX_SUB + 1)];
-	float rgba[4 * CHUNK * (MAX_SUB * MAX_SUB + 1)];
+	struct em_vec3 texel[CHUNK];
+	struct em_vec3 dirs[CHUNK + SUBCAP];
+	float fp[CHUNK + SUBCAP];
+	float rgba[4 * (CHUNK + SUBCAP)];
+	double sa[CHUNK];
+	double acc[CHUNK][4];
 	float res[CHUNK];
 	float omega[CHUNK];
-	int count[CHUNK], sub[CHUNK];
+	int count[CHUNK], sub[CHUNK], centre[CHUNK], pend[CHUNK];
+	bool ok[CHUNK];
 };
 
 static int clamp_sub(const struct em_resample_opts *o)
@@ -120,9 +127,37 @@ static void jitter(uint64_t seed, int col, int row, int cell, double *x,
 	}
 }
 
+/* acc += alpha-weighted radiance of cnt samples, in order. */
+static void accumulate(double acc[4], const float *r, int cnt)
+{
+	for (int i = 0; i < cnt; i++, r += 4) {
+		double a = (double)r[3];
+		acc[0] += (double)r[0] * a;
+		acc[1] += (double)r[1] * a;
+		acc[2] += (double)r[2] * a;
+		acc[3] += a;
+	}
+}
+
+/* Samples the npend texels' queued sub-samples in one call and adds each
+ * texel's run to its accumulator. */
+static void flush(const struct em_source *src, struct work *w, int ns,
+		  int *npend)
+{
+	float *srgba = w->rgba + 4 * CHUNK;
+	if (ns > 0)
+		src->radiance(src->ctx, ns, w->dirs + CHUNK, w->fp + CHUNK, srgba, NULL);
+	for (int p = 0; p < *npend; p++) {
+		int c = w->pend[p];
+		accumulate(w->acc[c], srgba, w->count[c]);
+		srgba += 4 * w->count[c];
+	}
+	*npend = 0;
+}
+
 /* Pass 1 samples every texel once at its centre, which for the area
  * filter also tells the source's resolution there; texels that need k x k
- * sub-samples get a second pass. */
+ * sub-samples get a second pass, in batches of at most SUBCAP. */
 static void do_chunk(const struct em_source *src, const struct em_layout_geom *g,
 		     const struct em_resample_opts *o, struct work *w, int row,
 		     int col0, int ncols, struct em_image *out, int out_row)
@@ -132,89 +167,71 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 	int forced = o->spp > 1 ? (int)ceil(sqrt((double)o->spp) - 1e-9) : 0;
 	if (forced > MAX_SUB)
 		forced = MAX_SUB;
+	em_layout_texel_row(g, col0, row, ncols, w->texel, area ? w->sa : NULL, w->ok);
 	for (int c = 0; c < ncols; c++) {
-		struct em_vec3 d;
 		w->count[c] = 0;
 		w->sub[c] = 1;
-		double sa = 0.0;
-		if (!em_layout_texel(g, col0 + c, row, &d, area ? &sa : NULL))
+		w->centre[c] = -1;
+		w->acc[c][0] = w->acc[c][1] = w->acc[c][2] = w->acc[c][3] = 0.0;
+		if (!w->ok[c])
 			continue;
-		w->omega[c] = (float)sa;
+		w->omega[c] = area ? (float)w->sa[c] : 0.0f;
 		w->count[c] = 1;
 		if (forced > 1)
 			continue; /* only the k x k pass: no centre sample */
-		w->dirs[n] = apply(o->m, d);
+		w->centre[c] = n;
+		w->dirs[n] = apply(o->m, w->texel[c]);
 		w->fp[n++] = w->omega[c];
-		w->count[c] = 1;
 	}
 	if (n > 0)
 		src->radiance(src->ctx, n, w->dirs, w->fp, w->rgba, area ? w->res : NULL);
 	/* Texels needing more: re-sample them whole, in place of pass 1. */
-	int m = 0, nsub = 0;
+	int ns = 0, npend = 0;
 	for (int c = 0; c < ncols; c++) {
 		if (!w->count[c])
 			continue;
-		int k = forced ? forced : area ? subdivisions((double)w->omega[c], (double)w->res[m], max) : 1;
-		m += !forced;
-		if (k > 1) {
+		int k = forced ? forced
+			: area ? subdivisions((double)w->omega[c], (double)w->res[w->centre[c]], max)
+			: 1;
+		if (k == 1)
+			continue;
+		if (ns + k * k > SUBCAP)
+			flush(src, w, ns, &npend), ns = 0;
+		float fp = w->omega[c] / (float)(k * k);
+		struct em_vec3 *sd = w->dirs + CHUNK;
+		float *sfp = w->fp + CHUNK;
+		int got = 0;
+		for (int b = 0; b < k; b++)
+			for (int a = 0; a < k; a++) {
+				struct em_vec3 e;
+				double jx = 0.5, jy = 0.5;
+				if (o->seed)
+					jitter(o->seed, col0 + c, row, b * k + a, &jx, &jy);
+				if (!em_layout_pos_to_dir(g, col0 + c + (a + jx) / k,
+							  row + (b + jy) / k, &e))
+					continue;
+				sd[ns + got] = apply(o->m, e);
+				sfp[ns + got++] = fp;
+			}
+		if (got) {
 			w->sub[c] = k;
-			nsub++;
-		}
+			w->count[c] = got;
+			w->pend[npend++] = c;
+			ns += got;
+		} else if (forced) {
+			w->count[c] = 0;
+		} /* else keep the centre sample */
 	}
-	struct em_vec3 *sd = w->dirs + CHUNK;
-	float *sfp = w->fp + CHUNK, *srgba = w->rgba + 4 * CHUNK;
-	int ns = 0;
-	if (nsub) {
-		for (int c = 0; c < ncols; c++) {
-			int k = w->sub[c];
-			if (k == 1 || !w->count[c])
-				continue;
-			float fp = w->omega[c] / (float)(k * k);
-			int got = 0;
-			for (int b = 0; b < k; b++)
-				for (int a = 0; a < k; a++) {
-					struct em_vec3 e;
-					double jx = 0.5, jy = 0.5;
-					if (o->seed)
-						jitter(o->seed, col0 + c, row, b * k + a, &jx, &jy);
-					if (!em_layout_pos_to_dir(g, col0 + c + (a + jx) / k,
-								  row + (b + jy) / k, &e))
-						continue;
-					sd[ns] = apply(o->m, e);
-					sfp[ns++] = fp;
-					got++;
-				}
-			w->count[c] = got > 0 ? got : forced ? 0 : 1;
-			if (!got)
-				w->sub[c] = 1; /* keep the centre sample (if any) */
-		}
-		if (ns > 0)
-			src->radiance(src->ctx, ns, sd, sfp, srgba, NULL);
-	}
-	const float *r1 = w->rgba, *r2 = srgba;
+	flush(src, w, ns, &npend);
 	for (int c = 0; c < ncols; c++) {
 		float *t = em_image_at(out, col0 + c, out_row);
 		if (!w->count[c]) {
 			t[0] = t[1] = t[2] = t[3] = 0.0f; /* no direction */
 			continue;
 		}
-		const float *r = r1;
-		int cnt = 1;
-		if (!forced)
-			r1 += 4;
-		if (w->sub[c] > 1) {
-			r = r2;
-			cnt = w->count[c];
-			r2 += 4 * cnt;
-		}
-		double acc[4] = { 0, 0, 0, 0 };
-		for (int i = 0; i < cnt; i++, r += 4) {
-			double a = (double)r[3];
-			acc[0] += (double)r[0] * a;
-			acc[1] += (double)r[1] * a;
-			acc[2] += (double)r[2] * a;
-			acc[3] += a;
-		}
+		double *acc = w->acc[c];
+		if (w->sub[c] == 1)
+			accumulate(acc, w->rgba + 4 * w->centre[c], 1);
 		double k = acc[3] > 0 ? (double)o->scale / acc[3] : 0.0;
 		t[0] = (float)(acc[0] * k);
 		t[1] = (float)(acc[1] * k);

@@ -2,6 +2,7 @@
  * pyramid + footprint) over an image in any layout. See sample.h. */
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -308,7 +309,8 @@ static void bilinear(const struct em_sampler *s, int f, int level, double px,
 	}
 }
 
-/* Plane and level-0 plane position of a unit direction. */
+/* Plane and level-0 plane position of a unit direction; single-image
+ * layouts come with their position (px, py) found already. */
 static int locate(const struct em_sampler *s, struct em_vec3 d, double *px,
 		  double *py, double *aux)
 {
@@ -322,8 +324,29 @@ static int locate(const struct em_sampler *s, struct em_vec3 d, double *px,
 		aux[1] = b;
 		return f;
 	}
-	em_layout_dir_to_pos(&s->g, d, px, py);
 	return 0;
+}
+
+/* log2 of a positive finite v to within 2e-6 (the mip level's blend
+ * weight needs no more), without libm's call: exponent bits plus
+ * 2/ln 2 atanh(u) with u = (m - 1) / (m + 1), m in [sqrt(1/2), sqrt(2)). */
+static double fast_log2(double v)
+{
+	if (!(v >= 0x1p-1000 && v <= 0x1p1000))
+		return log2(v);
+	uint64_t b;
+	memcpy(&b, &v, sizeof b);
+	int e = (int)(b >> 52) - 1023;
+	b = (b & 0x000fffffffffffffu) | 0x3ff0000000000000u;
+	double m;
+	memcpy(&m, &b, sizeof m);
+	if (m > 1.4142135623730951) {
+		m *= 0.5;
+		e++;
+	}
+	double u = (m - 1.0) / (m + 1.0), z = u * u;
+	double p = u * (2.0 + z * (2.0 / 3 + z * (2.0 / 5 + z * (2.0 / 7))));
+	return e + p * 1.4426950408889634;
 }
 
 static double solid_angle_at(const struct em_sampler *s, struct em_vec3 d,
@@ -397,7 +420,7 @@ static void prepare(const struct em_sampler *s, enum em_filter filter,
 		    struct query *q)
 {
 	q->aux[0] = q->aux[1] = 0.0;
-	q->f = locate(s, dir, &q->px, &q->py, q->aux);
+	q->f = locate(s, dir, &q->px, &q->py, q->aux); /* or px, py given */
 	q->sa = 0.0;
 	q->lod = 0.0;
 	bool area = filter == EM_FILTER_AREA && footprint > 0.0;
@@ -406,7 +429,7 @@ static void prepare(const struct em_sampler *s, enum em_filter filter,
 	/* trilinear: measured 1.4 dB better than bilinear alone up to a 2x
 	 * footprint (latlong 4096 -> cube 1024 against the input) */
 	if (area)
-		q->lod = 0.5 * log2(footprint / q->sa);
+		q->lod = 0.5 * fast_log2(footprint / q->sa);
 	/* the top-left taps and the rows below them, at the levels used */
 	int l0 = q->lod <= 0.0 ? 0 : q->lod >= s->levels - 1 ? s->levels - 1 : (int)q->lod;
 	int l1 = q->lod > 0.0 && l0 + 1 < s->levels ? l0 + 1 : l0;
@@ -458,6 +481,8 @@ void em_sampler_sample(const struct em_sampler *s, enum em_filter filter,
 		       struct em_vec3 dir, double footprint, float rgba[4])
 {
 	struct query q;
+	if (s->kind != K_CUBE)
+		em_layout_dir_to_pos(&s->g, dir, &q.px, &q.py);
 	prepare(s, filter, dir, footprint, false, &q);
 	evaluate(s, filter, &q, rgba);
 }
@@ -468,11 +493,17 @@ void em_sampler_sample_n(const struct em_sampler *s, enum em_filter filter,
 {
 	enum { BATCH = 32 };
 	struct query q[BATCH];
+	double px[BATCH], py[BATCH];
 	for (int b = 0; b < n; b += BATCH) {
 		int m = n - b < BATCH ? n - b : BATCH;
-		for (int i = 0; i < m; i++)
+		if (s->kind != K_CUBE)
+			em_layout_dir_to_pos_n(&s->g, m, dirs + b, px, py);
+		for (int i = 0; i < m; i++) {
+			q[i].px = px[i];
+			q[i].py = py[i];
 			prepare(s, filter, dirs[b + i], fp ? (double)fp[b + i] : 0.0,
 				texel_sa != NULL, &q[i]);
+		}
 		for (int i = 0; i < m; i++) {
 			evaluate(s, filter, &q[i], rgba + 4 * (b + i));
 			if (texel_sa)
