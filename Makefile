@@ -53,7 +53,7 @@ MAIN_OBJ := $(call obj,src/cli/main.c)
 TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 TEST_REF_OBJ := $(call obj,$(wildcard tests/ref_*.cpp))
 
-.PHONY: all deps test unit cli-test fuzz-replay fuzz fuzz-run demo bench install uninstall clean lint-man
+.PHONY: all deps test unit cli-test fuzz-replay fuzz fuzz-run valgrind demo bench install uninstall clean lint-man
 
 all: envmap
 
@@ -117,7 +117,7 @@ fuzz-replay: $(FUZZ_REPLAY)
 		$(BUILD)/fuzz/replay_$$t tests/fuzz/corpus/$$t tests/crashers/$$t; done
 
 fuzz: | deps
-	@command -v clang >/dev/null || { echo "make fuzz needs clang and libclang-rt-14-dev" >&2; exit 1; }
+	@sh tools/deps.sh clang libclang-rt-14-dev
 	$(MAKE) CC=clang CXX=clang++ BUILD=build/libfuzzer SANITIZE=address,undefined WERROR= \
 		FUZZ_CFLAGS=-fsanitize=fuzzer-no-link fuzz-run
 
@@ -131,6 +131,15 @@ fuzz-run: $(LIB_OBJ) $(TEST_CLI_OBJ) $(patsubst %,$(BUILD)/tests/fuzz/fuzz_%.o,$
 			-artifact_prefix=tests/crashers/$$t/ $(BUILD)/corpus/$$t tests/fuzz/corpus/$$t \
 			2>&1 | grep -E '^#[0-9]+.*DONE|^Done|ERROR|SUMMARY' || true; \
 	done
+
+# The plain ./envmap (valgrind and the sanitizers do not mix) under
+# valgrind's memcheck on a set of lookup, convert, info, diff, bake and
+# error-path runs (tests/valgrind.sh): any invalid access, uninitialised
+# use or definite/indirect leak fails. About two minutes.
+valgrind: | deps
+	@sh tools/deps.sh valgrind
+	@$(MAKE) --no-print-directory SANITIZE= envmap
+	@sh tests/valgrind.sh ./envmap
 
 demo: envmap
 	@sh tools/demo.sh ./envmap build/demo
