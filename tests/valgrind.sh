@@ -100,7 +100,17 @@ vg convert-rotate-bilinear 0 convert "$T/cross.exr" -o "$T/oct.png" --to octahed
 	--filter bilinear --rotate 90,10,5 --flip x --threads 2
 vg convert-stdout 0 convert $D/yc_half.exr -o - --format exr --to exr-cube --size 4 \
 	--compression dwab
+vg convert-compressions 0 convert "$C" $D/multipart_half.exr -o "$T/%n_b44.exr" --to vstrip \
+	--size 4 --compression b44 --stats
+vg convert-png8 0 convert "$T/cross.exr" -o "$T/strip.png" --to hstrip --size 4 --depth 8 \
+	--png-level 9 --quiet
+IN=$T/ball.png vg info-stdin 0 info -
 IN=$T/ball_latlong.hdr vg convert-stdin 0 convert - -o "$T/stdin.png" --to vcross --size 8 --filter nearest
+
+# ---- help ----
+vg help 0 --help
+vg help-bake 0 help bake
+vg version 0 --version
 
 # ---- info ----
 vg info 0 info "$C" "$T/ball.png" "$T/ball_latlong.hdr" "$T/sky_%s.exr"
