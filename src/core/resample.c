@@ -36,10 +36,14 @@ void em_resample_opts_init(struct em_resample_opts *o)
 	o->scale = 1.0f;
 }
 
+/* A rotation or mirror with a unit diagonal is I. */
+static bool is_identity(const double m[3][3])
+{
+	return m[0][0] == 1.0 && m[1][1] == 1.0 && m[2][2] == 1.0;
+}
+
 static struct em_vec3 apply(const double m[3][3], struct em_vec3 d)
 {
-	if (m[0][0] == 1.0 && m[1][1] == 1.0 && m[2][2] == 1.0)
-		return d; /* a rotation or mirror with a unit diagonal is I */
 	return em_vec3(m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z,
 		       m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z,
 		       m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z);
@@ -162,7 +166,7 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 		     const struct em_resample_opts *o, struct work *w, int row,
 		     int col0, int ncols, struct em_image *out, int out_row)
 {
-	bool area = o->filter == EM_FILTER_AREA;
+	bool area = o->filter == EM_FILTER_AREA, ident = is_identity(o->m);
 	int n = 0, max = clamp_sub(o);
 	int forced = o->spp > 1 ? (int)ceil(sqrt((double)o->spp) - 1e-9) : 0;
 	if (forced > MAX_SUB)
@@ -180,7 +184,7 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 		if (forced > 1)
 			continue; /* only the k x k pass: no centre sample */
 		w->centre[c] = n;
-		w->dirs[n] = apply(o->m, w->texel[c]);
+		w->dirs[n] = ident ? w->texel[c] : apply(o->m, w->texel[c]);
 		w->fp[n++] = w->omega[c];
 	}
 	if (n > 0)
@@ -210,7 +214,7 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 				if (!em_layout_pos_to_dir(g, col0 + c + (a + jx) / k,
 							  row + (b + jy) / k, &e))
 					continue;
-				sd[ns + got] = apply(o->m, e);
+				sd[ns + got] = ident ? e : apply(o->m, e);
 				sfp[ns + got++] = fp;
 			}
 		if (got) {

@@ -275,28 +275,19 @@ static const float *fetch(const struct em_sampler *s, int f, int level, int i,
 	}
 }
 
-/* Accumulates in float: four taps of float texels lose nothing that
- * matters, and the channels stay one SIMD vector. */
-static void bilinear(const struct em_sampler *s, int f, int level, double px,
-		     double py, float acc[4])
+/* floor for |v| < 2^31 (plane positions), without libm's or SSE2's
+ * long sequence. */
+static inline int floor_int(double v)
 {
-	double fx = px - 0.5, fy = py - 0.5;
-	double x0 = floor(fx), y0 = floor(fy);
-	double ax = fx - x0, ay = fy - y0;
-	int i0 = (int)x0, j0 = (int)y0;
-	const struct plane *p = &s->pl[f][level];
+	int i = (int)v;
+	return i - (v < (double)i);
+}
+
+/* bilinear's taps that leave the plane: the layout's topology. */
+static void bilinear_edge(const struct em_sampler *s, int f, int level,
+			  int i0, int j0, double ax, double ay, float acc[4])
+{
 	acc[0] = acc[1] = acc[2] = acc[3] = 0.0f;
-	if (i0 >= 0 && j0 >= 0 && i0 + 1 < p->w && j0 + 1 < p->h) {
-		/* interior: no topology needed */
-		const float *a = tx(p, i0, j0), *b = a + p->si;
-		const float *c = a + p->sj, *d = c + p->si;
-		float fax = (float)ax, fay = (float)ay;
-		float wa = (1 - fax) * (1 - fay), wb = fax * (1 - fay);
-		float wc = (1 - fax) * fay, wd = fax * fay;
-		for (int ch = 0; ch < 4; ch++)
-			acc[ch] = wa * a[ch] + wb * b[ch] + wc * c[ch] + wd * d[ch];
-		return;
-	}
 	for (int k = 0; k < 4; k++) {
 		float w = (float)((k & 1 ? ax : 1 - ax) * (k & 2 ? ay : 1 - ay));
 		if (w == 0.0f)
@@ -307,6 +298,31 @@ static void bilinear(const struct em_sampler *s, int f, int level, double px,
 		for (int ch = 0; ch < 4; ch++)
 			acc[ch] += w * t[ch];
 	}
+}
+
+/* Accumulates in float: four taps of float texels lose nothing that
+ * matters, and the channels stay one SIMD vector. */
+static inline void bilinear(const struct em_sampler *s, int f, int level,
+			    double px, double py, float acc[4])
+{
+	double fx = px - 0.5, fy = py - 0.5;
+	int i0 = floor_int(fx), j0 = floor_int(fy);
+	double ax = fx - i0, ay = fy - j0;
+	const struct plane *p = &s->pl[f][level];
+	if (!(i0 >= 0 && j0 >= 0 && i0 + 1 < p->w && j0 + 1 < p->h)) {
+		bilinear_edge(s, f, level, i0, j0, ax, ay, acc);
+		return;
+	}
+	/* interior: no topology needed */
+	const float *a = tx(p, i0, j0), *b = a + p->si;
+	const float *c = a + p->sj, *d = c + p->si;
+	float fax = (float)ax, fay = (float)ay;
+	float wa = (1 - fax) * (1 - fay), wb = fax * (1 - fay);
+	float wc = (1 - fax) * fay, wd = fax * fay;
+	float r[4]; /* a local: no aliasing with the taps, one vector */
+	for (int ch = 0; ch < 4; ch++)
+		r[ch] = wa * a[ch] + wb * b[ch] + wc * c[ch] + wd * d[ch];
+	memcpy(acc, r, sizeof r);
 }
 
 /* Plane and level-0 plane position of a unit direction; single-image
@@ -362,7 +378,8 @@ static double solid_angle_at(const struct em_sampler *s, struct em_vec3 d,
 	case K_LATLONG:
 	case K_EXR_LATLONG: {
 		/* dlat dlon cos(lat), no smaller than at the pole row */
-		double c = fmax(sqrt(d.x * d.x + d.z * d.z), s->pole_cos);
+		double c = sqrt(d.x * d.x + d.z * d.z);
+		c = c > s->pole_cos ? c : s->pole_cos;
 		return s->texel_dlat_dlon * c;
 	}
 	default: {
