@@ -18,7 +18,10 @@ SANITIZE ?=
 WARN := -Wall -Wextra -Wshadow -Wdouble-promotion
 CWARN := $(WARN) -Wstrict-prototypes -Wmissing-prototypes
 CPPFLAGS += -Iinclude -MMD -MP
-CFLAGS += -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(CWARN) $(WERROR) -fopenmp
+# no errno or FP traps from libm: nothing here reads them, and without them
+# the sampler's batch loops vectorise
+CFLAGS += -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(CWARN) $(WERROR) -fopenmp \
+	-fno-math-errno -fno-trapping-math
 CXXFLAGS += -std=c++17 $(OPT) $(WARN) $(WERROR) -fopenmp
 
 # set by make fuzz: instrument everything for libFuzzer's coverage

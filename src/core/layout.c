@@ -73,19 +73,17 @@ static inline double fast_atan2(double y, double x)
 		-0.1416535471457366, 0.10510717719294246, -0.07254353802696602,
 		0.039968248481994116, -0.014497793840459574, 0.0024774113057388692,
 	};
+	/* branch-free, so that batches vectorise; the zeros give 0 or pi
+	 * with y's sign, as atan2 */
 	double ax = fabs(x), ay = fabs(y);
 	double mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-	if (!(mx > 0.0)) /* as atan2 for the zeros: 0 or pi, y's sign */
-		return copysign(signbit(x) ? PI : 0.0, y);
-	double t = mn / mx, z = t * t;
+	double t = mn / (mx > 0.0 ? mx : 1.0), z = t * t;
 	double p = c[8];
 	for (int k = 7; k >= 0; k--)
 		p = p * z + c[k];
 	p *= t;
-	if (ay > ax)
-		p = 0.5 * PI - p;
-	if (signbit(x))
-		p = PI - p;
+	p = ay > ax ? 0.5 * PI - p : p;
+	p = copysign(1.0, x) < 0.0 ? PI - p : p; /* signbit, vectorisable */
 	return copysign(p, y);
 }
 
