@@ -343,23 +343,26 @@ static int locate(const struct em_sampler *s, struct em_vec3 d, double *px,
 	return 0;
 }
 
-/* log2 of a positive finite v to within 2e-6 (the mip level's blend
- * weight needs no more), without libm's call: exponent bits plus
- * 2/ln 2 atanh(u) with u = (m - 1) / (m + 1), m in [sqrt(1/2), sqrt(2)). */
-static double fast_log2(double v)
+/* log2 of v to within 2e-6 (the mip level's blend weight needs no
+ * more) where log2_core_ok(v), branch-free so that batches vectorise:
+ * exponent bits plus 2/ln 2 atanh(u), u = (m - 1) / (m + 1), m in
+ * [sqrt(1/2), sqrt(2)). */
+static inline bool log2_core_ok(double v)
 {
-	if (!(v >= 0x1p-1000 && v <= 0x1p1000))
-		return log2(v);
+	return v >= 0x1p-1000 && v <= 0x1p1000;
+}
+
+static inline double log2_core(double v)
+{
 	uint64_t b;
 	memcpy(&b, &v, sizeof b);
-	int e = (int)(b >> 52) - 1023;
+	double e = (double)(int32_t)(b >> 52) - 1023.0;
 	b = (b & 0x000fffffffffffffu) | 0x3ff0000000000000u;
 	double m;
 	memcpy(&m, &b, sizeof m);
-	if (m > 1.4142135623730951) {
-		m *= 0.5;
-		e++;
-	}
+	bool big = m > 1.4142135623730951;
+	m = big ? m * 0.5 : m;
+	e = big ? e + 1.0 : e;
 	double u = (m - 1.0) / (m + 1.0), z = u * u;
 	double p = u * (2.0 + z * (2.0 / 3 + z * (2.0 / 5 + z * (2.0 / 7))));
 	return e + p * 1.4426950408889634;
@@ -424,56 +427,89 @@ static void filtered(const struct em_sampler *s, int f, double px, double py,
 		acc[ch] += t * (b[ch] - acc[ch]);
 }
 
-/* A sample's location, found in a first pass so that its texels can be
- * prefetched before the second pass reads them: the taps of a curved
- * walk through a large map are cache misses, which this overlaps. */
-struct query {
-	double px, py, aux[2], lod, sa;
-	int f;
+/* A batch of samples' locations, found in a first pass of loops that
+ * vectorise, so that their texels can be prefetched before the second
+ * pass reads them: the taps of a curved walk through a large map are
+ * cache misses, which this overlaps. */
+enum { BATCH = 32 };
+struct batch {
+	double px[BATCH], py[BATCH], a[BATCH], b[BATCH], lod[BATCH], sa[BATCH];
+	int f[BATCH];
 };
 
-static void prepare(const struct em_sampler *s, enum em_filter filter,
-		    struct em_vec3 dir, double footprint, bool want_sa,
-		    struct query *q)
+static void locate_n(const struct em_sampler *s, int m, const struct em_vec3 *d,
+		     bool want_sa, struct batch *q)
 {
-	q->aux[0] = q->aux[1] = 0.0;
-	q->f = locate(s, dir, &q->px, &q->py, q->aux); /* or px, py given */
-	q->sa = 0.0;
-	q->lod = 0.0;
-	bool area = filter == EM_FILTER_AREA && footprint > 0.0;
-	if (want_sa || area)
-		q->sa = solid_angle_at(s, dir, q->px, q->py, q->aux);
-	/* trilinear: measured 1.4 dB better than bilinear alone up to a 2x
-	 * footprint (latlong 4096 -> cube 1024 against the input) */
-	if (area)
-		q->lod = 0.5 * fast_log2(footprint / q->sa);
-	/* the top-left taps and the rows below them, at the levels used */
-	int l0 = q->lod <= 0.0 ? 0 : q->lod >= s->levels - 1 ? s->levels - 1 : (int)q->lod;
-	int l1 = q->lod > 0.0 && l0 + 1 < s->levels ? l0 + 1 : l0;
+	if (s->kind != K_CUBE)
+		em_layout_dir_to_pos_n(&s->g, m, d, q->px, q->py);
+	for (int i = 0; i < m; i++) {
+		double aux[2] = { 0.0, 0.0 };
+		q->f[i] = locate(s, d[i], &q->px[i], &q->py[i], aux);
+		q->a[i] = aux[0];
+		q->b[i] = aux[1];
+	}
+	if (!want_sa)
+		return;
+	if (s->kind == K_LATLONG || s->kind == K_EXR_LATLONG) {
+		/* dlat dlon cos(lat), no smaller than at the pole row */
+		for (int i = 0; i < m; i++) {
+			double c = sqrt(d[i].x * d[i].x + d[i].z * d[i].z);
+			q->sa[i] = s->texel_dlat_dlon * (c > s->pole_cos ? c : s->pole_cos);
+		}
+		return;
+	}
+	for (int i = 0; i < m; i++) {
+		double aux[2] = { q->a[i], q->b[i] };
+		q->sa[i] = solid_angle_at(s, d[i], q->px[i], q->py[i], aux);
+	}
+}
+
+/* The mip level of each footprint (0 where there is none): trilinear,
+ * measured 1.4 dB better than bilinear alone up to a 2x footprint
+ * (latlong 4096 -> cube 1024 against the input). */
+static void levels_n(int m, const float *fp, struct batch *q)
+{
+	for (int i = 0; i < m; i++) {
+		double v = (double)fp[i] / q->sa[i];
+		q->lod[i] = fp[i] > 0.0f ? 0.5 * log2_core(v) : 0.0;
+	}
+	for (int i = 0; i < m; i++) /* rare: outside log2_core's range */
+		if (fp[i] > 0.0f && !log2_core_ok((double)fp[i] / q->sa[i]))
+			q->lod[i] = 0.5 * log2((double)fp[i] / q->sa[i]);
+}
+
+/* The top-left taps and the rows below them, at the levels used. */
+static void prefetch(const struct em_sampler *s, const struct batch *q, int i)
+{
+	double lod = q->lod[i];
+	int l0 = lod <= 0.0 ? 0 : lod >= s->levels - 1 ? s->levels - 1 : (int)lod;
+	int l1 = lod > 0.0 && l0 + 1 < s->levels ? l0 + 1 : l0;
 	for (int l = l0; l <= l1; l++) {
-		const struct plane *p = &s->pl[q->f][l];
-		int i = clampi((int)(q->px * p->kx - 0.5), 0, p->w - 1);
-		int j = clampi((int)(q->py * p->ky - 0.5), 0, p->h - 1);
-		const float *t = tx(p, i, j);
+		const struct plane *p = &s->pl[q->f[i]][l];
+		int x = clampi((int)(q->px[i] * p->kx - 0.5), 0, p->w - 1);
+		int y = clampi((int)(q->py[i] * p->ky - 0.5), 0, p->h - 1);
+		const float *t = tx(p, x, y);
 		__builtin_prefetch(t);
-		if (j + 1 < p->h)
+		if (y + 1 < p->h)
 			__builtin_prefetch(t + p->sj);
 	}
 }
 
 static void evaluate(const struct em_sampler *s, enum em_filter filter,
-		     const struct query *q, float rgba[4])
+		     const struct batch *q, int k, float rgba[4])
 {
 	float acc[4];
+	int f = q->f[k];
+	double px = q->px[k], py = q->py[k];
 	if (filter == EM_FILTER_NEAREST) {
-		const struct plane *p = &s->pl[q->f][0];
+		const struct plane *p = &s->pl[f][0];
 		int i, j;
 		if (s->kind == K_CUBE) {
-			i = face_texel(s, 0, q->aux[0], p->w);
-			j = face_texel(s, 0, q->aux[1], p->h);
+			i = face_texel(s, 0, q->a[k], p->w);
+			j = face_texel(s, 0, q->b[k], p->h);
 		} else {
-			i = clampi((int)floor(q->px), 0, p->w - 1);
-			j = clampi((int)floor(q->py), 0, p->h - 1);
+			i = clampi(floor_int(px), 0, p->w - 1);
+			j = clampi(floor_int(py), 0, p->h - 1);
 		}
 		const float *t = tx(p, i, j);
 		for (int ch = 0; ch < 4; ch++)
@@ -481,14 +517,14 @@ static void evaluate(const struct em_sampler *s, enum em_filter filter,
 		finish(acc, rgba);
 		return;
 	}
-	filtered(s, q->f, q->px, q->py, q->lod, acc);
+	filtered(s, f, px, py, q->lod[k], acc);
 	if (acc[3] <= 1e-12f && s->kind == K_DISC) {
 		/* on the rim, between texels off the disc: step inwards */
 		double cx = 0.5 * s->g.width, cy = 0.5 * s->g.height;
-		for (int k = 1; k <= 3 && acc[3] <= 1e-12f; k++) {
-			double r = 1.0 - k * 1.5 / s->g.width;
-			filtered(s, q->f, cx + (q->px - cx) * r, cy + (q->py - cy) * r,
-				 q->lod, acc);
+		for (int r = 1; r <= 3 && acc[3] <= 1e-12f; r++) {
+			double sc = 1.0 - r * 1.5 / s->g.width;
+			filtered(s, f, cx + (px - cx) * sc, cy + (py - cy) * sc,
+				 q->lod[k], acc);
 		}
 	}
 	finish(acc, rgba);
@@ -497,34 +533,30 @@ static void evaluate(const struct em_sampler *s, enum em_filter filter,
 void em_sampler_sample(const struct em_sampler *s, enum em_filter filter,
 		       struct em_vec3 dir, double footprint, float rgba[4])
 {
-	struct query q;
-	if (s->kind != K_CUBE)
-		em_layout_dir_to_pos(&s->g, dir, &q.px, &q.py);
-	prepare(s, filter, dir, footprint, false, &q);
-	evaluate(s, filter, &q, rgba);
+	float fp = (float)footprint;
+	em_sampler_sample_n(s, filter, 1, &dir, &fp, rgba, NULL);
 }
 
 void em_sampler_sample_n(const struct em_sampler *s, enum em_filter filter,
 			 int n, const struct em_vec3 *dirs, const float *fp,
 			 float *rgba, float *texel_sa)
 {
-	enum { BATCH = 32 };
-	struct query q[BATCH];
-	double px[BATCH], py[BATCH];
+	struct batch q;
+	bool area = filter == EM_FILTER_AREA && fp;
 	for (int b = 0; b < n; b += BATCH) {
 		int m = n - b < BATCH ? n - b : BATCH;
-		if (s->kind != K_CUBE)
-			em_layout_dir_to_pos_n(&s->g, m, dirs + b, px, py);
-		for (int i = 0; i < m; i++) {
-			q[i].px = px[i];
-			q[i].py = py[i];
-			prepare(s, filter, dirs[b + i], fp ? (double)fp[b + i] : 0.0,
-				texel_sa != NULL, &q[i]);
-		}
-		for (int i = 0; i < m; i++) {
-			evaluate(s, filter, &q[i], rgba + 4 * (b + i));
-			if (texel_sa)
-				texel_sa[b + i] = (float)q[i].sa;
-		}
+		locate_n(s, m, dirs + b, area || texel_sa, &q);
+		if (area)
+			levels_n(m, fp + b, &q);
+		else
+			memset(q.lod, 0, sizeof q.lod);
+		if (filter != EM_FILTER_NEAREST)
+			for (int i = 0; i < m; i++)
+				prefetch(s, &q, i);
+		for (int i = 0; i < m; i++)
+			evaluate(s, filter, &q, i, rgba + 4 * (b + i));
+		if (texel_sa)
+			for (int i = 0; i < m; i++)
+				texel_sa[b + i] = (float)q.sa[i];
 	}
 }
