@@ -172,11 +172,17 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 	if (forced > MAX_SUB)
 		forced = MAX_SUB;
 	em_layout_texel_row(g, col0, row, ncols, w->texel, area ? w->sa : NULL, w->ok);
+	bool any = false;
+	for (int c = 0; c < ncols; c++)
+		any |= w->ok[c];
+	if (!any) { /* an empty cross cell: no directions */
+		memset(em_image_at(out, col0, out_row), 0, (size_t)ncols * 4 * sizeof(float));
+		return;
+	}
 	for (int c = 0; c < ncols; c++) {
 		w->count[c] = 0;
 		w->sub[c] = 1;
 		w->centre[c] = -1;
-		w->acc[c][0] = w->acc[c][1] = w->acc[c][2] = w->acc[c][3] = 0.0;
 		if (!w->ok[c])
 			continue;
 		w->omega[c] = area ? (float)w->sa[c] : 0.0f;
@@ -218,6 +224,7 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 				sfp[ns + got++] = fp;
 			}
 		if (got) {
+			w->acc[c][0] = w->acc[c][1] = w->acc[c][2] = w->acc[c][3] = 0.0;
 			w->sub[c] = k;
 			w->count[c] = got;
 			w->pend[npend++] = c;
@@ -234,8 +241,17 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 			continue;
 		}
 		double *acc = w->acc[c];
-		if (w->sub[c] == 1)
-			accumulate(acc, w->rgba + 4 * w->centre[c], 1);
+		if (w->sub[c] == 1) {
+			const float *r = w->rgba + 4 * w->centre[c];
+			if (r[3] == 1.0f) { /* what accumulate would give, sooner */
+				for (int ch = 0; ch < 3; ch++)
+					t[ch] = (float)((double)r[ch] * (double)o->scale);
+				t[3] = 1.0f;
+				continue;
+			}
+			acc[0] = acc[1] = acc[2] = acc[3] = 0.0;
+			accumulate(acc, r, 1);
+		}
 		double k = acc[3] > 0 ? (double)o->scale / acc[3] : 0.0;
 		t[0] = (float)(acc[0] * k);
 		t[1] = (float)(acc[1] * k);
