@@ -1,5 +1,6 @@
 /* io.c: format detection, paths, stdin/stdout and atomic writes; the codec
  * work is done by the adapters (io_exr.cpp, io_png.c, io_hdr.c). */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -329,6 +330,30 @@ enum em_err em_io_save_rows(const char *path, enum em_format fmt,
 	return tidy(save_rows(path, fmt, img, o, clamped, detail, n), detail, n);
 }
 
+/* Writes straight into an existing file that is not a regular one. */
+static enum em_err write_in_place(const char *path, enum em_format fmt,
+				  const struct em_rows *img,
+				  const struct em_write_opts *o, long *clamped,
+				  char *detail, size_t n)
+{
+	int fd = open(path, O_WRONLY | O_NOCTTY);
+	if (fd < 0)
+		return fail_errno(detail, n, errno);
+	FILE *f = fdopen(fd, "wb");
+	if (!f) {
+		int err = errno;
+		close(fd);
+		return fail_errno(detail, n, err);
+	}
+	errno = 0;
+	enum em_err e = write_fmt(f, fmt, img, o, clamped, detail, n);
+	if (e == EM_OK && (fflush(f) != 0 || ferror(f)))
+		e = fail_errno(detail, n, errno ? errno : EIO);
+	if (fclose(f) != 0 && e == EM_OK)
+		e = fail_errno(detail, n, errno);
+	return e;
+}
+
 static enum em_err save_rows(const char *path, enum em_format fmt,
 			     const struct em_rows *img,
 			     const struct em_write_opts *o, long *clamped,
@@ -347,6 +372,18 @@ static enum em_err save_rows(const char *path, enum em_format fmt,
 			e = fail_errno(detail, n, errno);
 		return e;
 	}
+	struct stat st;
+	if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+		return fail(detail, n, EM_ERR_IO, "is a directory");
+	/* A device or a FIFO (/dev/null, /dev/full, a named pipe) is written
+	 * in place: renaming a file over it would replace the node itself
+	 * (as root, /dev/null by a regular file). */
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+		return write_in_place(path, fmt, img, o, clamped, detail, n);
+	/* A symbolic link stays one: the file it names is replaced. */
+	char real[PATH_MAX];
+	if (lstat(path, &st) == 0 && S_ISLNK(st.st_mode) && realpath(path, real))
+		path = real;
 	/* Temporary file next to the target, so rename() is atomic. */
 	const char *slash = strrchr(path, '/');
 	size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
@@ -360,9 +397,6 @@ static enum em_err save_rows(const char *path, enum em_format fmt,
 	if (snprintf(tmp, sizeof tmp, "%.*s.%s.tmp-XXXXXX", (int)dirlen, path,
 		     tbase) >= (int)sizeof tmp)
 		return fail(detail, n, EM_ERR_RANGE, "output path too long");
-	struct stat st;
-	if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
-		return fail(detail, n, EM_ERR_IO, "is a directory");
 	int fd = mkstemp(tmp);
 	if (fd < 0)
 		return fail_errno(detail, n, errno);
