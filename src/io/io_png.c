@@ -53,7 +53,13 @@ struct png_io {
 static void png_cb_error(png_structp png, png_const_charp msg)
 {
 	struct png_io *io = png_get_error_ptr(png);
-	em_detail(io->detail, io->detail_len, "%s", msg && *msg ? msg : "libpng error");
+	/* a failed read or write says why, as the other formats do */
+	if (io->io_error)
+		em_detail(io->detail, io->detail_len, "%s",
+			  strerror(io->saved_errno ? io->saved_errno : EIO));
+	else
+		em_detail(io->detail, io->detail_len, "%s",
+			  msg && *msg ? msg : "libpng error");
 	png_longjmp(png, 1);
 }
 
