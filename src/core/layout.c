@@ -1,64 +1,16 @@
 /* layout.c: the layout table and every projection of layouts.md, one
  * function pair per single-image layout; cube layouts share the face table
- * (cube.c) and differ only in where and how faces are placed. */
+ * (cube.c) and differ only in where and how faces are placed
+ * (layout_cube.c). */
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
 #include "envmap/cube.h"
 #include "envmap/layout.h"
+#include "layout_def.h"
 
 #define PI 3.14159265358979323846
-
-/* How a face is stored in its cell, from the face table's (s, t). */
-enum xform { XF_NONE, XF_ROT180, XF_FLIP_S, XF_FLIP_T };
-
-struct cube_place {
-	unsigned char cx, cy, xf; /* cell in units of N; enum xform */
-};
-
-/* Per-layout projection of a single-image layout, in continuous image
- * coordinates; to_dir returns a unit vector or false outside. from_dir
- * gets a unit vector and fills x, y and the printed s, t. */
-typedef bool (*to_dir_fn)(const struct em_layout_geom *g, double x, double y,
-			  struct em_vec3 *d);
-typedef void (*from_dir_fn)(const struct em_layout_geom *g, struct em_vec3 d,
-			    struct em_layout_loc *loc, bool fast);
-
-struct layout_def {
-	const char *name, *alias;
-	int wmul, hmul;                 /* image = wmul N x hmul N */
-	int min_size;
-	bool endpoint;                  /* exr-*: pixel centres on the edges */
-	const struct cube_place *cube;  /* face placement, or NULL */
-	to_dir_fn to_dir;
-	from_dir_fn from_dir;
-};
-
-/* Face order +X -X +Y -Y +Z -Z. */
-static const struct cube_place place_hcross[6] = {
-	{ 2, 1, XF_NONE }, { 0, 1, XF_NONE }, { 1, 0, XF_NONE },
-	{ 1, 2, XF_NONE }, { 1, 1, XF_NONE }, { 3, 1, XF_NONE },
-};
-static const struct cube_place place_vcross[6] = {
-	{ 2, 1, XF_NONE }, { 0, 1, XF_NONE }, { 1, 0, XF_NONE },
-	{ 1, 2, XF_NONE }, { 1, 1, XF_NONE }, { 1, 3, XF_ROT180 },
-};
-static const struct cube_place place_hstrip[6] = {
-	{ 0, 0, XF_NONE }, { 1, 0, XF_NONE }, { 2, 0, XF_NONE },
-	{ 3, 0, XF_NONE }, { 4, 0, XF_NONE }, { 5, 0, XF_NONE },
-};
-static const struct cube_place place_vstrip[6] = {
-	{ 0, 0, XF_NONE }, { 0, 1, XF_NONE }, { 0, 2, XF_NONE },
-	{ 0, 3, XF_NONE }, { 0, 4, XF_NONE }, { 0, 5, XF_NONE },
-};
-/* OpenEXR's cube: each face is the GL face mirrored, left-right for the X
- * and Z faces, top-bottom for the Y faces (layouts.md derives this from
- * ImfEnvmap's storage formulas). */
-static const struct cube_place place_exr_cube[6] = {
-	{ 0, 0, XF_FLIP_S }, { 0, 1, XF_FLIP_S }, { 0, 2, XF_FLIP_T },
-	{ 0, 3, XF_FLIP_T }, { 0, 4, XF_FLIP_S }, { 0, 5, XF_FLIP_S },
-};
 
 /* atan2 to within 6.3e-9 rad (1/15000 of a texel even 65536 texels
  * round), about 4x faster than libm's correctly rounded one: the samplers'
@@ -252,20 +204,20 @@ static void exr_latlong_from_dir(const struct em_layout_geom *g,
 }
 
 static const struct layout_def defs[EM_LAYOUT_COUNT] = {
-	[EM_LAYOUT_HCROSS] = { "hcross", "cross", 4, 3, 1, false, place_hcross, NULL, NULL },
-	[EM_LAYOUT_VCROSS] = { "vcross", NULL, 3, 4, 1, false, place_vcross, NULL, NULL },
-	[EM_LAYOUT_HSTRIP] = { "hstrip", "strip", 6, 1, 1, false, place_hstrip, NULL, NULL },
-	[EM_LAYOUT_VSTRIP] = { "vstrip", NULL, 1, 6, 1, false, place_vstrip, NULL, NULL },
-	[EM_LAYOUT_FACES] = { "faces", NULL, 1, 6, 1, false, place_vstrip, NULL, NULL },
+	[EM_LAYOUT_HCROSS] = { "hcross", "cross", 4, 3, 1, false, em_layout_place_hcross, NULL, NULL },
+	[EM_LAYOUT_VCROSS] = { "vcross", NULL, 3, 4, 1, false, em_layout_place_vcross, NULL, NULL },
+	[EM_LAYOUT_HSTRIP] = { "hstrip", "strip", 6, 1, 1, false, em_layout_place_hstrip, NULL, NULL },
+	[EM_LAYOUT_VSTRIP] = { "vstrip", NULL, 1, 6, 1, false, em_layout_place_vstrip, NULL, NULL },
+	[EM_LAYOUT_FACES] = { "faces", NULL, 1, 6, 1, false, em_layout_place_vstrip, NULL, NULL },
 	[EM_LAYOUT_SPHERE] = { "sphere", NULL, 1, 1, 1, false, NULL, sphere_to_dir, sphere_from_dir },
 	[EM_LAYOUT_LATLONG] = { "latlong", NULL, 2, 1, 1, false, NULL, latlong_to_dir, latlong_from_dir },
 	[EM_LAYOUT_ANGULAR] = { "angular", NULL, 1, 1, 1, false, NULL, angular_to_dir, angular_from_dir },
 	[EM_LAYOUT_OCTAHEDRAL] = { "octahedral", NULL, 1, 1, 1, false, NULL, octahedral_to_dir, octahedral_from_dir },
 	[EM_LAYOUT_EXR_LATLONG] = { "exr-latlong", NULL, 2, 1, 2, true, NULL, exr_latlong_to_dir, exr_latlong_from_dir },
-	[EM_LAYOUT_EXR_CUBE] = { "exr-cube", NULL, 1, 6, 2, true, place_exr_cube, NULL, NULL },
+	[EM_LAYOUT_EXR_CUBE] = { "exr-cube", NULL, 1, 6, 2, true, em_layout_place_exr_cube, NULL, NULL },
 };
 
-static const struct layout_def *def_of(enum em_layout l)
+const struct layout_def *em_layout_def(enum em_layout l)
 {
 	return (unsigned)l < EM_LAYOUT_COUNT ? &defs[l] : NULL;
 }
@@ -284,26 +236,26 @@ enum em_err em_layout_parse(const char *name, enum em_layout *out)
 
 const char *em_layout_name(enum em_layout layout)
 {
-	const struct layout_def *d = def_of(layout);
+	const struct layout_def *d = em_layout_def(layout);
 	return d ? d->name : "?";
 }
 
 bool em_layout_is_cube(enum em_layout layout)
 {
-	const struct layout_def *d = def_of(layout);
+	const struct layout_def *d = em_layout_def(layout);
 	return d && d->cube;
 }
 
 int em_layout_min_size(enum em_layout layout)
 {
-	const struct layout_def *d = def_of(layout);
+	const struct layout_def *d = em_layout_def(layout);
 	return d ? d->min_size : 1;
 }
 
 enum em_err em_layout_geom_init(struct em_layout_geom *g,
 				enum em_layout layout, long size)
 {
-	const struct layout_def *d = def_of(layout);
+	const struct layout_def *d = em_layout_def(layout);
 	if (!d)
 		return EM_ERR_INVALID;
 	if (size < d->min_size || size > EM_LAYOUT_MAX_SIZE)
@@ -316,67 +268,10 @@ enum em_err em_layout_geom_init(struct em_layout_geom *g,
 	return EM_OK;
 }
 
-/* Face coordinate of a position inside a cell, in [0, N) pixels. */
-static double cell_to_st(const struct layout_def *d, int n, double f)
-{
-	return d->endpoint ? (f - 0.5) / (n - 1) : f / n;
-}
-
-static double st_to_cell(const struct layout_def *d, int n, double s)
-{
-	return d->endpoint ? s * (n - 1) + 0.5 : s * n;
-}
-
-static void apply_xform(int xf, double *s, double *t)
-{
-	/* Each transform is its own inverse. */
-	if (xf == XF_ROT180 || xf == XF_FLIP_S)
-		*s = 1.0 - *s;
-	if (xf == XF_ROT180 || xf == XF_FLIP_T)
-		*t = 1.0 - *t;
-}
-
-bool em_layout_pos_to_face(const struct em_layout_geom *g, double x,
-			   double y, int *face, double *s, double *t)
-{
-	const struct layout_def *d = def_of(g->layout);
-	if (!d || !d->cube || !(x >= 0.0 && x < g->width) ||
-	    !(y >= 0.0 && y < g->height))
-		return false;
-	int n = g->size;
-	int cx = (int)(x / n), cy = (int)(y / n);
-	for (int f = 0; f < EM_FACE_COUNT; f++) {
-		const struct cube_place *p = &d->cube[f];
-		if (p->cx != cx || p->cy != cy)
-			continue;
-		double fs = cell_to_st(d, n, x - (double)cx * n);
-		double ft = cell_to_st(d, n, y - (double)cy * n);
-		apply_xform(p->xf, &fs, &ft);
-		*face = f;
-		*s = fs;
-		*t = ft;
-		return true;
-	}
-	return false;
-}
-
-bool em_layout_face_to_pos(const struct em_layout_geom *g, int face,
-			   double s, double t, double *x, double *y)
-{
-	const struct layout_def *d = def_of(g->layout);
-	if (!d || !d->cube || face < 0 || face >= EM_FACE_COUNT)
-		return false;
-	const struct cube_place *p = &d->cube[face];
-	apply_xform(p->xf, &s, &t);
-	*x = (double)p->cx * g->size + st_to_cell(d, g->size, s);
-	*y = (double)p->cy * g->size + st_to_cell(d, g->size, t);
-	return true;
-}
-
 bool em_layout_pos_to_dir(const struct em_layout_geom *g, double x,
 			  double y, struct em_vec3 *dir)
 {
-	const struct layout_def *d = def_of(g->layout);
+	const struct layout_def *d = em_layout_def(g->layout);
 	if (!d || !(x >= 0.0 && x < g->width) || !(y >= 0.0 && y < g->height))
 		return false;
 	if (!d->cube)
@@ -418,7 +313,7 @@ void em_layout_nearest(const struct em_layout_geom *g, double x, double y,
 enum em_err em_layout_dir_to_loc(const struct em_layout_geom *g,
 				 struct em_vec3 dir, struct em_layout_loc *loc)
 {
-	const struct layout_def *d = def_of(g->layout);
+	const struct layout_def *d = em_layout_def(g->layout);
 	if (!d)
 		return EM_ERR_INVALID;
 	if (!em_vec3_normalize(&dir))
@@ -443,21 +338,10 @@ enum em_err em_layout_dir_to_loc(const struct em_layout_geom *g,
 	return EM_OK;
 }
 
-/* dOmega = dA / (1 + a^2 + b^2)^(3/2) on the plane at distance 1, a texel
- * being (2 / N)^2 of it (2 / (N - 1) for endpoints). */
-static double cube_texel_sa(const struct layout_def *d,
-			    const struct em_layout_geom *g, double s, double t)
-{
-	double a = 2.0 * s - 1.0, b = 2.0 * t - 1.0;
-	double q = 1.0 + a * a + b * b;
-	double e = 2.0 / (d->endpoint ? g->size - 1 : g->size);
-	return e * e / (q * sqrt(q));
-}
-
 enum em_err em_layout_size_for_image(enum em_layout layout, int w, int h,
 				     int *size)
 {
-	const struct layout_def *d = def_of(layout);
+	const struct layout_def *d = em_layout_def(layout);
 	if (!d)
 		return EM_ERR_INVALID;
 	int wm = d->wmul, hm = d->hmul;
@@ -488,7 +372,7 @@ enum em_err em_layout_guess(int w, int h, enum em_layout *out)
 double em_layout_texel_solid_angle(const struct em_layout_geom *g, double x,
 				   double y)
 {
-	const struct layout_def *d = def_of(g->layout);
+	const struct layout_def *d = em_layout_def(g->layout);
 	if (!d)
 		return 0.0;
 	if (d->cube) {
@@ -496,7 +380,7 @@ double em_layout_texel_solid_angle(const struct em_layout_geom *g, double x,
 		double s, t;
 		if (!em_layout_pos_to_face(g, x, y, &face, &s, &t))
 			return 0.0;
-		return cube_texel_sa(d, g, s, t);
+		return em_layout_cube_texel_sa(d, g, s, t);
 	}
 	if (g->layout == EM_LAYOUT_LATLONG) {
 		if (!(y >= 0.0 && y < g->height))
@@ -524,73 +408,10 @@ double em_layout_texel_solid_angle(const struct em_layout_geom *g, double x,
 	return 0.0;
 }
 
-/* Face whose cell is (cx, cy), or -1 for an empty cell. */
-static int face_in_cell(const struct layout_def *d, int cx, int cy)
-{
-	for (int f = 0; f < EM_FACE_COUNT; f++)
-		if (d->cube[f].cx == cx && d->cube[f].cy == cy)
-			return f;
-	return -1;
-}
-
-/* GL cube layouts, one row of one cell: the face table's direction is
- * C + a U + b V in a = 2s - 1, b = 2t - 1 (exact: C, U, V are axes), so a
- * texel costs multiplications and one square root. */
-static void cube_cell_row(const struct em_layout_geom *g, int f, int xf,
-			  int c0, int n, double t, struct em_vec3 *dirs,
-			  double *sa)
-{
-	struct em_vec3 c = em_cube_face_to_dir((enum em_face)f, 0.5, 0.5);
-	struct em_vec3 u = em_vec3_sub(em_cube_face_to_dir((enum em_face)f, 1.0, 0.5), c);
-	struct em_vec3 v = em_vec3_sub(em_cube_face_to_dir((enum em_face)f, 0.5, 1.0), c);
-	double inv = g->inv_size, k4 = 4.0 * inv * inv;
-	for (int i = 0; i < n; i++) {
-		double s = (c0 + i + 0.5) * inv, tt = t;
-		apply_xform(xf, &s, &tt);
-		double a = 2.0 * s - 1.0, b = 2.0 * tt - 1.0;
-		struct em_vec3 r = em_vec3(c.x + a * u.x + b * v.x,
-					   c.y + a * u.y + b * v.y,
-					   c.z + a * u.z + b * v.z);
-		double k = 1.0 / sqrt(em_vec3_dot(r, r));
-		dirs[i] = em_vec3_scale(r, k);
-		if (sa) /* (2 / N)^2 / q^(3/2) */
-			sa[i] = k4 * k * k * k;
-	}
-}
-
-void em_layout_texel_row(const struct em_layout_geom *g, int col0, int row,
-			 int n, struct em_vec3 *dirs, double *sa, bool *ok)
-{
-	const struct layout_def *d = def_of(g->layout);
-	if (!d || !d->cube || d->endpoint || row < 0 || row >= g->height ||
-	    col0 < 0 || n > g->width - col0) {
-		for (int i = 0; i < n; i++) {
-			double x = col0 + i + 0.5, y = row + 0.5;
-			ok[i] = em_layout_pos_to_dir(g, x, y, &dirs[i]);
-			if (ok[i] && sa)
-				sa[i] = em_layout_texel_solid_angle(g, x, y);
-		}
-		return;
-	}
-	int size = g->size, cy = row / size;
-	double t = (row - cy * size + 0.5) * g->inv_size;
-	for (int i = 0; i < n;) {
-		int cx = (col0 + i) / size, c0 = col0 + i - cx * size;
-		int m = size - c0 < n - i ? size - c0 : n - i;
-		int f = face_in_cell(d, cx, cy);
-		for (int k = 0; k < m; k++)
-			ok[i + k] = f >= 0;
-		if (f >= 0)
-			cube_cell_row(g, f, d->cube[f].xf, c0, m, t, dirs + i,
-				      sa ? sa + i : NULL);
-		i += m;
-	}
-}
-
 void em_layout_dir_to_pos(const struct em_layout_geom *g, struct em_vec3 unit,
 			  double *x, double *y)
 {
-	const struct layout_def *d = def_of(g->layout);
+	const struct layout_def *d = em_layout_def(g->layout);
 	struct em_layout_loc loc;
 	if (d->cube) {
 		double s, t;
