@@ -1,5 +1,6 @@
 /* sample.c: nearest, seam-correct bilinear and the area filter (mip
- * pyramid + footprint) over an image in any layout. See sample.h. */
+ * pyramid + footprint) over an image in any layout. See sample.h; the
+ * sampler and its pyramid are made in sample_build.c. */
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -8,32 +9,9 @@
 
 #include "envmap/cube.h"
 #include "envmap/sample.h"
+#include "sampler_def.h"
 
-#define MAX_LEVELS 18
 #define PI 3.14159265358979323846
-
-enum kind { K_CUBE, K_DISC, K_LATLONG, K_EXR_LATLONG, K_OCT };
-
-/* A face or a whole image at one mip level: texel (i, j) is at
- * o + i * si + j * sj, so a cross's rotated or mirrored face is read in
- * place, in the face table's orientation. */
-struct plane {
-	float *o;
-	ptrdiff_t si, sj;
-	int w, h;
-	double kx, ky; /* level-0 position -> this level's: w / w0, h / h0 */
-};
-
-struct em_sampler {
-	struct em_layout_geom g;
-	struct em_image img;
-	enum kind kind;
-	bool endpoint; /* exr-cube level 0: face positions s (N - 1) + 0.5 */
-	double pole_cos, texel_dlat_dlon; /* latlong: texel solid angles */
-	int nplanes, levels;
-	struct plane pl[6][MAX_LEVELS];
-	float *own[6][MAX_LEVELS];
-};
 
 enum em_err em_filter_parse(const char *name, enum em_filter *out)
 {
@@ -51,175 +29,11 @@ const char *em_filter_name(enum em_filter f)
 	return f == EM_FILTER_NEAREST ? "nearest" : f == EM_FILTER_BILINEAR ? "bilinear" : "area";
 }
 
-static inline float *tx(const struct plane *p, int i, int j)
-{
-	return p->o + i * p->si + j * p->sj;
-}
-
-static int clampi(int v, int lo, int hi)
-{
-	return v < lo ? lo : v > hi ? hi : v;
-}
-
-/* Face coordinate of texel i's centre in a plane of w texels. */
-static double face_coord(const struct em_sampler *s, int level, int i, int w)
-{
-	if (s->endpoint && level == 0)
-		return (double)i / (w - 1);
-	return (i + 0.5) / w;
-}
-
 static int face_texel(const struct em_sampler *s, int level, double c, int w)
 {
 	if (s->endpoint && level == 0)
 		return clampi((int)floor(c * (w - 1) + 0.5), 0, w - 1);
 	return clampi((int)floor(c * w), 0, w - 1);
-}
-
-static void face_views(struct em_sampler *s)
-{
-	const struct em_layout_geom *g = &s->g;
-	int n = g->size;
-	for (int f = 0; f < 6; f++) {
-		double x[3], y[3];
-		for (int k = 0; k < 3; k++) {
-			double a = face_coord(s, 0, k == 1, n), b = face_coord(s, 0, k == 2, n);
-			em_layout_face_to_pos(g, f, a, b, &x[k], &y[k]);
-		}
-		int c0 = (int)floor(x[0]), r0 = (int)floor(y[0]);
-		struct plane *p = &s->pl[f][0];
-		p->o = em_image_at(&s->img, c0, r0);
-		p->w = p->h = n;
-		p->kx = p->ky = 1.0;
-		p->si = n > 1 ? 4 * ((ptrdiff_t)floor(x[1]) - c0 + ((ptrdiff_t)floor(y[1]) - r0) * g->width) : 4;
-		p->sj = n > 1 ? 4 * ((ptrdiff_t)floor(x[2]) - c0 + ((ptrdiff_t)floor(y[2]) - r0) * g->width) : 4;
-	}
-}
-
-/* Coverage in alpha, radiance premultiplied by it (0 or 1 here). */
-static void set_coverage(struct em_sampler *s)
-{
-	const struct em_layout_geom *g = &s->g;
-	if (s->kind == K_CUBE) {
-		for (int f = 0; f < 6; f++) {
-			const struct plane *p = &s->pl[f][0];
-			for (int j = 0; j < p->h; j++)
-				for (int i = 0; i < p->w; i++)
-					tx(p, i, j)[3] = 1.0f;
-		}
-		return;
-	}
-	#pragma omp parallel for schedule(static)
-	for (int row = 0; row < g->height; row++)
-		for (int col = 0; col < g->width; col++) {
-			float *t = em_image_at(&s->img, col, row);
-			struct em_vec3 d;
-			if (s->kind != K_DISC || em_layout_texel_to_dir(g, col, row, &d))
-				t[3] = 1.0f;
-			else
-				t[0] = t[1] = t[2] = t[3] = 0.0f;
-		}
-}
-
-static enum em_err build_mips(struct em_sampler *s)
-{
-	for (int f = 0; f < s->nplanes; f++) {
-		int k = 1;
-		for (; k < MAX_LEVELS; k++) {
-			const struct plane *src = &s->pl[f][k - 1];
-			if (src->w == 1 && src->h == 1)
-				break;
-			int w = (src->w + 1) / 2, h = (src->h + 1) / 2;
-			float *buf = em_big_alloc((size_t)w * (size_t)h * 4 * sizeof *buf);
-			if (!buf)
-				return EM_ERR_NOMEM;
-			s->own[f][k] = buf;
-			struct plane *dst = &s->pl[f][k];
-			*dst = (struct plane){ buf, 4, 4 * (ptrdiff_t)w, w, h,
-					       (double)w / s->pl[f][0].w,
-					       (double)h / s->pl[f][0].h };
-			#pragma omp parallel for schedule(static)
-			for (int j = 0; j < h; j++)
-				for (int i = 0; i < w; i++) {
-					int i0 = 2 * i, j0 = 2 * j;
-					int i1 = i0 + 1 < src->w ? i0 + 1 : i0;
-					int j1 = j0 + 1 < src->h ? j0 + 1 : j0;
-					const float *a = tx(src, i0, j0), *b = tx(src, i1, j0);
-					const float *c = tx(src, i0, j1), *d = tx(src, i1, j1);
-					float *o = tx(dst, i, j);
-					for (int ch = 0; ch < 4; ch++)
-						o[ch] = 0.25f * (a[ch] + b[ch] + c[ch] + d[ch]);
-				}
-		}
-		if (f == 0 || k < s->levels)
-			s->levels = k;
-	}
-	return EM_OK;
-}
-
-enum em_err em_sampler_create(struct em_sampler **out, struct em_image *img,
-			      const struct em_layout_geom *g, bool mips)
-{
-	if (img->width != g->width || img->height != g->height)
-		return EM_ERR_INVALID;
-	struct em_sampler *s = calloc(1, sizeof *s);
-	if (!s)
-		return EM_ERR_NOMEM;
-	s->g = *g;
-	s->img = *img;
-	s->levels = 1;
-	switch (g->layout) {
-	case EM_LAYOUT_SPHERE: case EM_LAYOUT_ANGULAR: s->kind = K_DISC; break;
-	case EM_LAYOUT_LATLONG: s->kind = K_LATLONG; break;
-	case EM_LAYOUT_EXR_LATLONG: s->kind = K_EXR_LATLONG; break;
-	case EM_LAYOUT_OCTAHEDRAL: s->kind = K_OCT; break;
-	default: s->kind = K_CUBE; break;
-	}
-	s->endpoint = g->layout == EM_LAYOUT_EXR_CUBE;
-	s->pole_cos = sin(PI / (2 * g->height));
-	s->texel_dlat_dlon = (2 * PI / g->width) * (PI / g->height);
-	if (g->layout == EM_LAYOUT_EXR_LATLONG) /* endpoint: W - 1 steps */
-		s->texel_dlat_dlon = (2 * PI / (g->width - 1)) * (PI / (g->height - 1));
-	if (s->kind == K_CUBE) {
-		s->nplanes = 6;
-		face_views(s);
-	} else {
-		s->nplanes = 1;
-		s->pl[0][0] = (struct plane){ s->img.px, 4, 4 * (ptrdiff_t)g->width,
-					      g->width, g->height, 1.0, 1.0 };
-	}
-	set_coverage(s);
-	if (mips && build_mips(s) != EM_OK) {
-		s->img.px = NULL; /* still the caller's */
-		em_sampler_free(s);
-		return EM_ERR_NOMEM;
-	}
-	img->px = NULL;
-	img->width = img->height = 0;
-	*out = s;
-	return EM_OK;
-}
-
-void em_sampler_free(struct em_sampler *s)
-{
-	if (!s)
-		return;
-	for (int f = 0; f < 6; f++)
-		for (int k = 1; k < MAX_LEVELS; k++)
-			em_big_free(s->own[f][k], (size_t)s->pl[f][k].w *
-						  (size_t)s->pl[f][k].h * 4 * sizeof(float));
-	em_image_release(&s->img);
-	free(s);
-}
-
-const struct em_layout_geom *em_sampler_geom(const struct em_sampler *s)
-{
-	return &s->g;
-}
-
-const struct em_image *em_sampler_image(const struct em_sampler *s)
-{
-	return &s->img;
 }
 
 /* Texel (i, j) of plane f at a level, continuing past the plane's edges as
