@@ -144,7 +144,9 @@ enum em_err em_io_load(const char *path, const struct em_read_opts *o,
 		       struct em_image *img, struct em_image_meta *meta,
 		       char *detail, size_t detail_len);
 /* Saves atomically: a temporary file in path's directory, renamed over
- * path only on success, removed on failure ("-" writes to stdout). */
+ * path only on success, removed on failure ("-" writes to stdout; an
+ * existing device or FIFO, such as /dev/null, is written in place; a
+ * symbolic link is followed). */
 enum em_err em_io_save(const char *path, enum em_format fmt,
 		       const struct em_image *img, const struct em_write_opts *o,
 		       long *clamped, char *detail, size_t detail_len);
@@ -153,8 +155,21 @@ enum em_err em_io_save_rows(const char *path, enum em_format fmt,
 			    const struct em_write_opts *o, long *clamped,
 			    char *detail, size_t detail_len);
 
-/* Removes the temporary file of a save in progress; async-signal-safe,
- * for SIGINT / SIGTERM handlers. */
+/* Staged saves, for a set of files that must change together (the six
+ * faces): em_io_stage_rows writes path's temporary file completely, as
+ * em_io_save_rows does, but keeps it; em_io_commit then renames every
+ * staged file over its target (on a failure, *failed names that target
+ * and the rest are removed), and em_io_discard removes them all. Up to
+ * six at once. A device or FIFO target is written in place at once. */
+enum em_err em_io_stage_rows(const char *path, enum em_format fmt,
+			     const struct em_rows *rows,
+			     const struct em_write_opts *o, long *clamped,
+			     char *detail, size_t detail_len);
+enum em_err em_io_commit(const char **failed, char *detail, size_t detail_len);
+void em_io_discard(void);
+
+/* Removes the temporary files of the saves in progress (and finishes a
+ * commit under way); async-signal-safe, for SIGINT / SIGTERM handlers. */
 void em_io_cleanup(void);
 
 #ifdef __cplusplus

@@ -118,13 +118,17 @@ int cli_output_check(struct cli_output *o, const char *cmd, int ninputs)
 	return EM_EXIT_OK;
 }
 
+/* Writes one file; staged (kept as its complete temporary file for
+ * em_io_commit) when it is one of the faces. */
 static int save(const struct cli_output *o, const char *path,
-		const struct em_rows *rows)
+		const struct em_rows *rows, bool stage)
 {
 	char detail[EM_DETAIL_MAX] = "";
 	long clamped = 0;
-	enum em_err e = em_io_save_rows(path, o->format, rows, &o->wo, &clamped,
-					detail, sizeof detail);
+	enum em_err e = stage ? em_io_stage_rows(path, o->format, rows, &o->wo,
+						 &clamped, detail, sizeof detail)
+			      : em_io_save_rows(path, o->format, rows, &o->wo,
+						&clamped, detail, sizeof detail);
 	if (e != EM_OK) {
 		em_error("'%s': %s", path, *detail ? detail : em_err_str(e));
 		if (strcmp(path, "-") == 0)
@@ -149,16 +153,31 @@ int cli_output_write(const struct cli_output *o, const char *path,
 		int h = files == 6 ? g->size : g->height;
 		if (em_resample_stream_open(&st, src, g, ro, f * h, h) != EM_OK) {
 			em_error("'%s': %s", path, em_err_str(EM_ERR_NOMEM));
-			return EM_EXIT_FAIL;
+			rc = EM_EXIT_FAIL;
+			break;
 		}
 		struct em_rows rows = { g->width, h, em_resample_stream_get, st };
 		if (files == 6)
 			cli_path_subst(file, sizeof file, path, 's', em_face_token(f));
 		else
 			snprintf(file, sizeof file, "%s", path);
-		rc = save(o, file, &rows);
+		rc = save(o, file, &rows, files == 6);
 		*resample_s += em_resample_stream_seconds(st);
 		em_resample_stream_close(st);
+	}
+	/* The six faces replace their targets together, once all are
+	 * written: never some new and some old. */
+	if (files == 6 && rc != EM_EXIT_OK)
+		em_io_discard();
+	if (files == 6 && rc == EM_EXIT_OK) {
+		char detail[EM_DETAIL_MAX] = "";
+		const char *failed = NULL;
+		enum em_err e = em_io_commit(&failed, detail, sizeof detail);
+		if (e != EM_OK) {
+			em_error("'%s': %s", failed ? failed : path,
+				 *detail ? detail : em_err_str(e));
+			rc = EM_EXIT_FAIL;
+		}
 	}
 	return rc;
 }

@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -229,16 +230,84 @@ out:
 	return e;
 }
 
-/* The temporary file being written, for em_io_cleanup() from a signal
- * handler (unlink is async-signal-safe). */
-static char pending_tmp[PATH_MAX];
-static volatile sig_atomic_t pending;
+/* The temporary files being written, for em_io_cleanup() from a signal
+ * handler (unlink and rename are async-signal-safe): one for a plain
+ * save, up to six staged ones (the faces), renamed together by
+ * em_io_commit. A slot's name is complete before its flag is set. */
+#define PENDING_MAX 8
+static char pending_tmp[PENDING_MAX][PATH_MAX];
+static char staged_path[PENDING_MAX][PATH_MAX];
+static volatile sig_atomic_t pending[PENDING_MAX];
+static volatile sig_atomic_t staged[PENDING_MAX];
+static volatile sig_atomic_t committing;
 
 void em_io_cleanup(void)
 {
-	if (pending)
-		unlink(pending_tmp);
-	pending = 0;
+	for (int i = 0; i < PENDING_MAX; i++) {
+		if (!pending[i])
+			continue;
+		/* once a commit has begun the set is complete: finish it
+		 * rather than leave some targets new and some old */
+		if (committing && staged[i])
+			rename(pending_tmp[i], staged_path[i]);
+		else
+			unlink(pending_tmp[i]);
+		pending[i] = 0;
+	}
+}
+
+static int claim_slot(const char *tmp)
+{
+	for (int i = 0; i < PENDING_MAX; i++) {
+		if (pending[i])
+			continue;
+		memcpy(pending_tmp[i], tmp, PATH_MAX);
+		staged[i] = 0;
+		atomic_signal_fence(memory_order_seq_cst);
+		pending[i] = 1;
+		atomic_signal_fence(memory_order_seq_cst);
+		return i;
+	}
+	return -1;
+}
+
+static void release_slot(int i, bool remove)
+{
+	if (remove)
+		unlink(pending_tmp[i]);
+	atomic_signal_fence(memory_order_seq_cst);
+	pending[i] = 0;
+	staged[i] = 0;
+}
+
+void em_io_discard(void)
+{
+	for (int i = 0; i < PENDING_MAX; i++)
+		if (pending[i] && staged[i])
+			release_slot(i, true);
+}
+
+enum em_err em_io_commit(const char **failed, char *detail, size_t n)
+{
+	enum em_err e = EM_OK;
+	if (failed)
+		*failed = NULL;
+	committing = 1;
+	atomic_signal_fence(memory_order_seq_cst);
+	for (int i = 0; i < PENDING_MAX; i++) {
+		if (!pending[i] || !staged[i])
+			continue;
+		if (e == EM_OK && rename(pending_tmp[i], staged_path[i]) != 0) {
+			e = tidy(fail_errno(detail, n, errno), detail, n);
+			if (failed)
+				*failed = staged_path[i];
+		}
+		/* after a failure the rest are removed */
+		release_slot(i, e != EM_OK);
+	}
+	atomic_signal_fence(memory_order_seq_cst);
+	committing = 0;
+	return e;
 }
 
 static const float *image_rows(void *ctx, int y0, int n, float *scratch,
@@ -320,14 +389,24 @@ enum em_err em_io_save(const char *path, enum em_format fmt,
 static enum em_err save_rows(const char *path, enum em_format fmt,
 			     const struct em_rows *img,
 			     const struct em_write_opts *o, long *clamped,
-			     char *detail, size_t n);
+			     bool stage, char *detail, size_t n);
 
 enum em_err em_io_save_rows(const char *path, enum em_format fmt,
 			    const struct em_rows *img,
 			    const struct em_write_opts *o, long *clamped,
 			    char *detail, size_t n)
 {
-	return tidy(save_rows(path, fmt, img, o, clamped, detail, n), detail, n);
+	return tidy(save_rows(path, fmt, img, o, clamped, false, detail, n),
+		    detail, n);
+}
+
+enum em_err em_io_stage_rows(const char *path, enum em_format fmt,
+			     const struct em_rows *img,
+			     const struct em_write_opts *o, long *clamped,
+			     char *detail, size_t n)
+{
+	return tidy(save_rows(path, fmt, img, o, clamped, true, detail, n),
+		    detail, n);
 }
 
 /* Writes straight into an existing file that is not a regular one. */
@@ -357,7 +436,7 @@ static enum em_err write_in_place(const char *path, enum em_format fmt,
 static enum em_err save_rows(const char *path, enum em_format fmt,
 			     const struct em_rows *img,
 			     const struct em_write_opts *o, long *clamped,
-			     char *detail, size_t n)
+			     bool stage, char *detail, size_t n)
 {
 	struct em_write_opts defaults;
 	if (!o) {
@@ -372,6 +451,7 @@ static enum em_err save_rows(const char *path, enum em_format fmt,
 			e = fail_errno(detail, n, errno);
 		return e;
 	}
+	enum em_err e;
 	struct stat st;
 	if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
 		return fail(detail, n, EM_ERR_IO, "is a directory");
@@ -397,13 +477,19 @@ static enum em_err save_rows(const char *path, enum em_format fmt,
 	if (snprintf(tmp, sizeof tmp, "%.*s.%s.tmp-XXXXXX", (int)dirlen, path,
 		     tbase) >= (int)sizeof tmp)
 		return fail(detail, n, EM_ERR_RANGE, "output path too long");
-	int fd = mkstemp(tmp);
-	if (fd < 0)
-		return fail_errno(detail, n, errno);
-	memcpy(pending_tmp, tmp, sizeof tmp);
-	pending = 1;
+	if (stage && strlen(path) >= PATH_MAX)
+		return fail(detail, n, EM_ERR_RANGE, "output path too long");
+	int slot = claim_slot(tmp);
+	if (slot < 0)
+		return fail(detail, n, EM_ERR_INVALID, "too many outputs at once");
+	char *t = pending_tmp[slot];
+	int fd = mkstemp(t);
+	if (fd < 0) {
+		e = fail_errno(detail, n, errno);
+		release_slot(slot, false);
+		return e;
+	}
 	FILE *f = fdopen(fd, "wb");
-	enum em_err e;
 	if (!f) {
 		e = fail_errno(detail, n, errno);
 		close(fd);
@@ -420,17 +506,23 @@ static enum em_err save_rows(const char *path, enum em_format fmt,
 	mode_t um = umask(0);
 	umask(um);
 	if (stat(path, &st) == 0)
-		chmod(tmp, st.st_mode & 07777);
+		chmod(t, st.st_mode & 07777);
 	else
-		chmod(tmp, 0666 & ~um);
-	if (rename(tmp, path) != 0) {
+		chmod(t, 0666 & ~um);
+	if (stage) {
+		/* complete: em_io_commit renames it with the others */
+		memcpy(staged_path[slot], path, strlen(path) + 1);
+		atomic_signal_fence(memory_order_seq_cst);
+		staged[slot] = 1;
+		return EM_OK;
+	}
+	if (rename(t, path) != 0) {
 		e = fail_errno(detail, n, errno);
 		goto fail;
 	}
-	pending = 0;
+	release_slot(slot, false);
 	return EM_OK;
 fail:
-	unlink(tmp);
-	pending = 0;
+	release_slot(slot, true);
 	return e;
 }
