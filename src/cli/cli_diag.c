@@ -55,8 +55,11 @@ bool cli_stdout_ok(void)
 	if (fflush(stdout) == 0 && !ferror(stdout))
 		return true;
 	int e = errno;
+	char why[128];
+	snprintf(why, sizeof why, "%s", e ? strerror(e) : "unknown");
+	em_detail_tidy(why);
 	if (!reported)
-		em_error("'stdout': write error: %s", e ? strerror(e) : "unknown");
+		em_error("'stdout': write error: %s", why);
 	reported = true;
 	return false;
 }

@@ -65,7 +65,10 @@ static int finish(int rc)
 	return rc;
 }
 
-/* Interrupted: remove the half-written temporary file, exit 128 + sig. */
+/* Interrupted, or stdout is a pipe whose reader has gone (SIGPIPE: `envmap
+ * lookup ... | head -1`): remove the half-written temporary file and exit
+ * 128 + sig, quietly. SIGPIPE is caught even when the parent ignored it,
+ * so a closed pipe always ends envmap the same way (141). */
 static void on_signal(int sig)
 {
 	em_io_cleanup();
@@ -80,6 +83,7 @@ int main(int argc, char **argv)
 	sigemptyset(&sa.sa_mask);
 	sigaction(SIGINT, &sa, NULL);
 	sigaction(SIGTERM, &sa, NULL);
+	sigaction(SIGPIPE, &sa, NULL);
 	if (argc < 2) {
 		usage(stderr);
 		return EM_EXIT_USAGE;
