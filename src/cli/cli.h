@@ -87,13 +87,15 @@ struct cli_lines {
 	size_t cap, start, end;
 	long lineno;
 	bool eof, error;
+	int err_no; /* errno of the read error */
 };
 
 bool cli_lines_init(struct cli_lines *r, FILE *f);
 void cli_lines_release(struct cli_lines *r);
 /* Next line without its '\n' (and '\r'): 1 with *line, *len set; 0 at
  * end; -1 for a line over CLI_LINE_MAX bytes (skipped whole). r->lineno is
- * the line's number; r->error tells a read error at the end. */
+ * the line's number; r->error tells a read error at the end (r->err_no
+ * its errno). */
 int cli_lines_next(struct cli_lines *r, const char **line, size_t *len);
 
 /* ---- output ---- */

@@ -164,6 +164,10 @@ enum em_err cli_parse_numbers(const char *s, size_t len, double *out,
 	char tmp[CLI_LINE_MAX + 1];
 	if (len > CLI_LINE_MAX)
 		return *bad = s, EM_ERR_RANGE;
+	/* a NUL byte would end the text early: binary data is not numbers */
+	const char *nul = memchr(s, '\0', len);
+	if (nul)
+		return *bad = nul, EM_ERR_INVALID;
 	memcpy(tmp, s, len);
 	tmp[len] = '\0';
 	char *c = tmp, *hash = strchr(tmp, '#');
@@ -231,6 +235,7 @@ static bool fill(struct cli_lines *r)
 	if (got == 0) {
 		r->eof = true;
 		r->error = ferror(r->f) != 0;
+		r->err_no = r->error ? errno : 0;
 		return false;
 	}
 	return true;

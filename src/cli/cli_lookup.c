@@ -1,5 +1,6 @@
 /* cli_lookup.c: `envmap lookup`: where reflection vectors land in a
  * layout (face, s, t, texel), from arguments or stdin. */
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -169,11 +170,18 @@ static void run_stdin(struct lookup *lk)
 			continue;
 		}
 		if (e != EM_OK) {
-			size_t w = strcspn(bad, " \t,\r\n");
-			if (w > (size_t)(line + len - bad))
-				w = (size_t)(line + len - bad);
-			em_error("'<stdin>':%ld: '%.*s' is not a number", ln,
-				 (int)(w > 40 ? 40 : w), bad);
+			size_t left = (size_t)(line + len - bad), w = 0;
+			while (w < left && !strchr(" \t,\r\n", bad[w]))
+				w++;
+			if (left > 0 && *bad == '\0')
+				em_error("'<stdin>':%ld: NUL byte: binary data, not "
+					 "text", ln);
+			else if (w == 0)
+				em_error("'<stdin>':%ld: a number is missing (two "
+					 "commas, or a comma at an end)", ln);
+			else
+				em_error("'<stdin>':%ld: '%.*s' is not a number", ln,
+					 (int)(w > 40 ? 40 : w), bad);
 			lk->failed = true;
 			continue;
 		}
@@ -190,10 +198,23 @@ static void run_stdin(struct lookup *lk)
 		}
 	}
 	if (lines.error) {
-		em_error("'<stdin>': read error");
+		char why[128];
+		snprintf(why, sizeof why, "%s", strerror(lines.err_no ? lines.err_no : EIO));
+		em_detail_tidy(why);
+		em_error("'<stdin>': read error: %s", why);
 		lk->failed = true;
 	}
 	cli_lines_release(&lines);
+}
+
+/* The words [from, to) of a vector, space-separated (shortened to fit). */
+static void name_words(char *subj, size_t n, char **words, int from, int to)
+{
+	subj[0] = '\0';
+	for (int i = from; i < to; i++) {
+		size_t l = strlen(subj);
+		snprintf(subj + l, n - l, "%s%s", l ? " " : "", words[i]);
+	}
 }
 
 /* Arguments: words of numbers, flattened and taken `arity` at a time, so
@@ -208,9 +229,17 @@ static void run_args(struct lookup *lk, char **words, int nwords)
 		const char *bad;
 		if (have == 0)
 			first = i;
-		if (cli_parse_numbers(words[i], strlen(words[i]), w, 6, &n, &bad) !=
-			    EM_OK || n == 0) {
-			em_error("'%s': not a vector", words[i]);
+		enum em_err e = cli_parse_numbers(words[i], strlen(words[i]), w, 6,
+						  &n, &bad);
+		if (e != EM_OK || n == 0) {
+			if (strlen(words[i]) > CLI_LINE_MAX)
+				em_error("'%.40s...': argument longer than %d bytes",
+					 words[i], CLI_LINE_MAX);
+			else if (e == EM_ERR_RANGE)
+				em_error("'%.200s': more than 6 numbers in one argument",
+					 words[i]);
+			else
+				em_error("'%.200s': not a vector", words[i]);
 			lk->failed = true;
 			have = 0;
 			continue;
@@ -222,19 +251,18 @@ static void run_args(struct lookup *lk, char **words, int nwords)
 			have = 0;
 			const char *why = answer(lk, v);
 			if (why) {
-				em_error("'%s': %s", words[i], why);
+				char subj[256];
+				name_words(subj, sizeof subj, words, first, i + 1);
+				em_error("'%s': %s", subj, why);
 				lk->failed = true;
 			}
+			first = i; /* the next vector starts in this word */
 		}
 	}
 	if (have) {
 		/* Name the words of the incomplete vector. */
-		char subj[256] = "";
-		for (int i = first; i < nwords; i++) {
-			size_t l = strlen(subj);
-			snprintf(subj + l, sizeof subj - l, "%s%s", l ? " " : "",
-				 words[i]);
-		}
+		char subj[256];
+		name_words(subj, sizeof subj, words, first, nwords);
 		count_error(lk, subj, 0, have);
 	}
 }

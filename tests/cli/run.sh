@@ -264,7 +264,7 @@ input '0 0 -1 0 0 1\n0,0,-1, 0,0,5\n'
 check reflect-stdin 0 "$R001\n$R001" '' -- $HC --reflect
 input '1 2 3 4 5\n0 0 -1 0 0 1\n'
 check reflect-stdin-five 1 "$R001" "^envmap: '<stdin>':1: " -- $HC --reflect
-check reflect-zero-normal 1 "$R001" "^envmap: '0,0,0': .*normal" -- $HC -r 0,0,-1 0,0,0 0,0,-1 0,0,1
+check reflect-zero-normal 1 "$R001" "^envmap: '0,0,-1 0,0,0': .*normal" -- $HC -r 0,0,-1 0,0,0 0,0,-1 0,0,1
 check reflect-zero-incident 1 "$R001" "^envmap: '[^']*': .*incident" -- $HC -r 0,0,0 0,0,1 0,0,-1 0,0,1
 
 # ---- bad vectors: exit 1, one message each, the others still answered ----
