@@ -322,7 +322,7 @@ static void obj_parse__face_under_three_vertices__error(void **state)
 	expect_fail("v 0 0 0\nv 1 0 0\nf 1 2\n", EM_ERR_FORMAT, 3,
 		    "face with 2 vertices (needs at least 3)");
 	expect_fail("v 0 0 0\nf\n", EM_ERR_FORMAT, 2, "face with 0 vertices");
-	expect_fail("v 0 0 0\nf 1 # 2 3\n", EM_ERR_FORMAT, 2, "face with 1 vertices");
+	expect_fail("v 0 0 0\nf 1 # 2 3\n", EM_ERR_FORMAT, 2, "face with 1 vertex");
 }
 
 static void obj_parse__nan_inf_and_overflow__errors(void **state)

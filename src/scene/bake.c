@@ -6,6 +6,7 @@
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "bake_impl.h"
 #include "envmap/io.h"
@@ -31,6 +32,15 @@ static struct tex *tex_load(const char *path, char *warn, size_t n)
 	char detail[EM_DETAIL_MAX] = "";
 	if (!t)
 		return NULL;
+	/* a texture is a file: a FIFO or a device (/dev/zero, /dev/stdin)
+	 * would block or never end */
+	struct stat st;
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {
+		em_detail(warn, n, "'%s': not a regular file: using the plain colour",
+			  path);
+		free(t);
+		return NULL;
+	}
 	enum em_err e = em_io_load(path, NULL, &t->img, &meta, detail, sizeof detail);
 	if (e != EM_OK) {
 		em_detail(warn, n, "'%s': %s: using the plain colour", path,

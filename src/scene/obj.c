@@ -225,7 +225,8 @@ static enum em_err st_f(struct objp *c, const char *p, const char *e)
 	}
 	if (n < 3)
 		return em_objp_fail(c, EM_ERR_FORMAT,
-				    "face with %zu vertices (needs at least 3)", n);
+				    "face with %zu %s (needs at least 3)", n,
+				    n == 1 ? "vertex" : "vertices");
 	if (n - 2 > c->max_tris - m->ntris)
 		return em_objp_fail(c, EM_ERR_RANGE, "more than %zu triangles",
 				    c->max_tris);

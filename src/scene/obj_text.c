@@ -237,7 +237,9 @@ enum em_err em_objp_file_open(const char *path, bool regular_only,
 {
 	memset(f, 0, sizeof *f);
 	*err_no = 0;
-	int fd = open(path, O_RDONLY);
+	/* A library must be a regular file: O_NONBLOCK keeps a FIFO that
+	 * nobody writes from blocking the open (it is refused below). */
+	int fd = open(path, O_RDONLY | (regular_only ? O_NONBLOCK : 0));
 	if (fd < 0) {
 		*err_no = errno;
 		return EM_ERR_IO;
@@ -289,7 +291,13 @@ enum em_err em_objp_file_open(const char *path, bool regular_only,
 			}
 			if (k == 0)
 				break;
+			/* Binary data is an error at its first NUL byte, which
+			 * the parser reports with its line: stop reading there
+			 * (a pipe from /dev/zero would otherwise fill the cap) */
+			bool nul = memchr(f->buf + f->len, '\0', (size_t)k) != NULL;
 			f->len += (size_t)k;
+			if (nul)
+				break;
 		}
 		f->data = f->buf;
 	}
