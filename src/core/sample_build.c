@@ -55,10 +55,16 @@ static void set_coverage(struct em_sampler *s)
 		}
 }
 
+/* The pyramid by 2 x 2 box filtering. Level 0's coverage (alpha 1 where
+ * it is not a disc) is set on the way, in the pass that reads it anyway:
+ * one pass over a big input fewer than set_coverage. */
 static enum em_err build_mips(struct em_sampler *s)
 {
+	bool opaque = s->kind != K_DISC;
 	for (int f = 0; f < s->nplanes; f++) {
 		int k = 1;
+		if (opaque && s->pl[f][0].w == 1 && s->pl[f][0].h == 1)
+			tx(&s->pl[f][0], 0, 0)[3] = 1.0f;
 		for (; k < MAX_LEVELS; k++) {
 			const struct plane *src = &s->pl[f][k - 1];
 			if (src->w == 1 && src->h == 1)
@@ -78,9 +84,11 @@ static enum em_err build_mips(struct em_sampler *s)
 					int i0 = 2 * i, j0 = 2 * j;
 					int i1 = i0 + 1 < src->w ? i0 + 1 : i0;
 					int j1 = j0 + 1 < src->h ? j0 + 1 : j0;
-					const float *a = tx(src, i0, j0), *b = tx(src, i1, j0);
-					const float *c = tx(src, i0, j1), *d = tx(src, i1, j1);
+					float *a = tx(src, i0, j0), *b = tx(src, i1, j0);
+					float *c = tx(src, i0, j1), *d = tx(src, i1, j1);
 					float *o = tx(dst, i, j);
+					if (k == 1 && opaque)
+						a[3] = b[3] = c[3] = d[3] = 1.0f;
 					for (int ch = 0; ch < 4; ch++)
 						o[ch] = 0.25f * (a[ch] + b[ch] + c[ch] + d[ch]);
 				}
@@ -122,7 +130,8 @@ enum em_err em_sampler_create(struct em_sampler **out, struct em_image *img,
 		s->pl[0][0] = (struct plane){ s->img.px, 4, 4 * (ptrdiff_t)g->width,
 					      g->width, g->height, 1.0, 1.0 };
 	}
-	set_coverage(s);
+	if (!mips || s->kind == K_DISC)
+		set_coverage(s); /* else build_mips does it */
 	if (mips && build_mips(s) != EM_OK) {
 		s->img.px = NULL; /* still the caller's */
 		em_sampler_free(s);
