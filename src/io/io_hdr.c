@@ -671,17 +671,109 @@ enum em_err em_hdr_write_rows(FILE *f, const struct em_rows *img,
 
 /* ---- JPEG and TGA (bake's textures) ---- */
 
+/* stb pads a short file with zeros: a truncated TGA decoded as a black
+ * tail and a truncated JPEG as grey. Reading through callbacks tells:
+ * stb asks for more only when it needs a byte it does not have, so a read
+ * that finds nothing at all means the data ended early. */
+struct ldr_src {
+	FILE *f;
+	bool past_end, io_error;
+	int saved_errno;
+};
+
+static int ldr_cb_read(void *user, char *data, int size)
+{
+	struct ldr_src *s = user;
+	if (size <= 0)
+		return 0;
+	size_t got = fread(data, 1, (size_t)size, s->f);
+	if (got == 0) {
+		s->past_end = true;
+		if (ferror(s->f) && !s->io_error) {
+			s->io_error = true;
+			s->saved_errno = errno;
+		}
+	}
+	return (int)got;
+}
+
+static void ldr_cb_skip(void *user, int n)
+{
+	struct ldr_src *s = user;
+	if (n > 0 && fseeko(s->f, n, SEEK_CUR) != 0)
+		s->past_end = true;
+}
+
+static int ldr_cb_eof(void *user)
+{
+	struct ldr_src *s = user;
+	return feof(s->f) || ferror(s->f);
+}
+
+static bool is_jpeg(FILE *f, off_t start)
+{
+	unsigned char m[3];
+	clearerr(f);
+	return start >= 0 && fseeko(f, start, SEEK_SET) == 0 && fread(m, 1, 3, f) == 3 &&
+	       m[0] == 0xff && m[1] == 0xd8 && m[2] == 0xff;
+}
+
+/* stb's reason for a failure; the PNG test runs before the JPEG decoder,
+ * so a JPEG that the decoder rejects without a word is "bad png sig". */
+static const char *ldr_reason(FILE *f, off_t start, const char *none)
+{
+	const char *why = stbi_failure_reason();
+	if (!why)
+		return none;
+	if (strcmp(why, "bad png sig") == 0 && is_jpeg(f, start))
+		return "corrupt jpeg";
+	return why;
+}
+
+/* For a file that starts as a JPEG but whose header stb rejects: runs the
+ * JPEG decoder (which fails in the same header, before allocating) for
+ * its reason; false if it gave none. */
+static bool jpeg_reason(FILE *f, off_t start, struct ldr_src *src)
+{
+	static const stbi_io_callbacks cb = { ldr_cb_read, ldr_cb_skip, ldr_cb_eof };
+	if (fseeko(f, start, SEEK_SET) != 0)
+		return false;
+	int x, y, c;
+	/* stb has no way to clear its reason: set a known one first (a
+	 * byte of nothing is no image), and see whether the decoder left
+	 * its own */
+	static const unsigned char none[1] = { 0 };
+	stbi_image_free(stbi_load_from_memory(none, 1, &x, &y, &c, 4));
+	const char *before = stbi_failure_reason();
+	stbi_image_free(stbi_load_from_callbacks(&cb, src, &x, &y, &c, 4));
+	return stbi_failure_reason() != before;
+}
+
 enum em_err em_ldr_read(FILE *f, const struct em_read_opts *o,
 			struct em_image *img, struct em_image_meta *meta,
 			char *detail, size_t n)
 {
+	static const stbi_io_callbacks cb = { ldr_cb_read, ldr_cb_skip, ldr_cb_eof };
 	int w, h, comp;
 	img->px = NULL;
 	img->width = img->height = 0;
-	/* the size first (stbi_info_from_file keeps the file position) */
-	if (!stbi_info_from_file(f, &w, &h, &comp)) {
-		em_detail(detail, n, "%s", stbi_failure_reason() ? stbi_failure_reason()
-								   : "not a jpeg or tga image");
+	struct ldr_src src = { .f = f };
+	off_t start = ftello(f);
+	/* the size first, then back to the start to decode */
+	int ok = stbi_info_from_callbacks(&cb, &src, &w, &h, &comp);
+	if (src.io_error) {
+		em_detail(detail, n, "%s", strerror(src.saved_errno ? src.saved_errno : EIO));
+		errno = src.saved_errno;
+		return EM_ERR_IO;
+	}
+	if (!ok) {
+		/* stb_info tried every format and its reason is the last
+		 * one's ("bad png sig"); for a JPEG, the decoder's own */
+		if (!src.past_end && is_jpeg(f, start) && !jpeg_reason(f, start, &src))
+			em_detail(detail, n, "%s", "corrupt jpeg");
+		else
+			em_detail(detail, n, "%s", src.past_end ? "truncated file"
+				 : ldr_reason(f, start, "not a jpeg or tga image"));
 		return EM_ERR_FORMAT;
 	}
 	int64_t cap = o ? o->max_texels : 0;
@@ -689,11 +781,24 @@ enum em_err em_ldr_read(FILE *f, const struct em_read_opts *o,
 		em_detail(detail, n, "image %dx%d exceeds the size limit", w, h);
 		return EM_ERR_RANGE;
 	}
+	clearerr(f);
+	if (start < 0 || fseeko(f, start, SEEK_SET) != 0) {
+		em_detail(detail, n, "%s", strerror(errno));
+		return EM_ERR_IO;
+	}
+	src.past_end = false;
 	int x, y, c;
-	unsigned char *px = stbi_load_from_file(f, &x, &y, &c, 4);
-	if (!px) {
-		em_detail(detail, n, "%s", stbi_failure_reason() ? stbi_failure_reason()
-								   : "cannot decode");
+	unsigned char *px = stbi_load_from_callbacks(&cb, &src, &x, &y, &c, 4);
+	if (src.io_error) {
+		stbi_image_free(px);
+		em_detail(detail, n, "%s", strerror(src.saved_errno ? src.saved_errno : EIO));
+		errno = src.saved_errno;
+		return EM_ERR_IO;
+	}
+	if (!px || src.past_end) {
+		stbi_image_free(px);
+		em_detail(detail, n, "%s", src.past_end ? "truncated file"
+				 : ldr_reason(f, start, "cannot decode"));
 		return EM_ERR_FORMAT;
 	}
 	enum em_err e = x == w && y == h ? em_image_init(img, x, y, cap) : EM_ERR_FORMAT;
