@@ -592,7 +592,7 @@ static void exr_read__huge_header__range_before_allocation(void **state)
 	read_bytes(b, n, &r);
 	assert_int_equal(r.rc, EM_ERR_RANGE);
 	assert_string_equal(r.detail,
-			    "image 1000000000x1000000000 exceeds the limit of 65536 texels a side");
+			    "image 1000000000x1000000000 exceeds the limit of 65536 texels per side");
 	/* within the sides, over the default cap of 2^28 texels */
 	put_i32(dw + 8, 59999);
 	put_i32(dw + 12, 59999);
@@ -617,13 +617,13 @@ static void exr_read__empty_or_inverted_window__range(void **state)
 	struct result r;
 	read_bytes(b, n, &r);
 	assert_int_equal(r.rc, EM_ERR_RANGE);
-	assert_string_equal(r.detail, "data window 0x0");
+	assert_string_equal(r.detail, "empty data window (0,0)-(-1,-1): 0x0");
 	put_i32(dw + 0, 100); /* min.x = 100 > max.x = 3 */
 	put_i32(dw + 8, 3);
 	put_i32(dw + 12, 3);
 	read_bytes(b, n, &r);
 	assert_int_equal(r.rc, EM_ERR_RANGE);
-	assert_string_equal(r.detail, "data window -96x4");
+	assert_string_equal(r.detail, "empty data window (100,0)-(3,3): -96x4");
 	/* the extremes of int32 do not overflow the arithmetic */
 	put_i32(dw + 0, INT32_MIN);
 	put_i32(dw + 4, INT32_MIN);
@@ -632,7 +632,7 @@ static void exr_read__empty_or_inverted_window__range(void **state)
 	read_bytes(b, n, &r);
 	assert_int_equal(r.rc, EM_ERR_RANGE);
 	assert_string_equal(r.detail,
-			    "image 4294967296x4294967296 exceeds the limit of 65536 texels a side");
+			    "image 4294967296x4294967296 exceeds the limit of 65536 texels per side");
 	free(b);
 	em_image_release(&img);
 }

@@ -698,10 +698,10 @@ void read_image(Imf::IStream &is, MemIStream *mem, int64_t file_size,
 	int64_t h = (int64_t)dw.max.y - dw.min.y + 1;
 	int64_t cap = read_cap(o);
 	if (w < 1 || h < 1)
-		refuse(EM_ERR_RANGE, d, n, "data window %lldx%lld", (long long)w,
-		       (long long)h);
+		refuse(EM_ERR_RANGE, d, n, "empty data window (%d,%d)-(%d,%d): %lldx%lld",
+		       dw.min.x, dw.min.y, dw.max.x, dw.max.y, (long long)w, (long long)h);
 	if (w > EM_IMAGE_MAX_DIM || h > EM_IMAGE_MAX_DIM)
-		refuse(EM_ERR_RANGE, d, n, "image %lldx%lld exceeds the limit of %d texels a side",
+		refuse(EM_ERR_RANGE, d, n, "image %lldx%lld exceeds the limit of %d texels per side",
 		       (long long)w, (long long)h, EM_IMAGE_MAX_DIM);
 	if (em_image_check_size(w, h, cap) != EM_OK)
 		refuse(EM_ERR_RANGE, d, n, "image %lldx%lld exceeds the limit of %lld texels",
