@@ -571,7 +571,7 @@ static void png_read__unreadable_stream__io_error(void **state)
 	errno = 0;
 	assert_int_equal(em_png_read(f, NULL, &img, &meta, detail, sizeof detail), EM_ERR_IO);
 	assert_int_equal(errno, EBADF);
-	assert_string_equal(detail, "read error");
+	assert_string_equal(detail, "bad file descriptor");
 	assert_null(img.px);
 	fclose(f);
 	remove(path);
@@ -871,7 +871,7 @@ static void png_write__full_device__io_error(void **state)
 	errno = 0;
 	assert_int_equal(em_png_write(f, &img, &o, detail, sizeof detail), EM_ERR_IO);
 	assert_int_equal(errno, ENOSPC);
-	assert_string_equal(detail, "write error");
+	assert_string_equal(detail, "no space left on device");
 	fclose(f);
 	em_image_release(&img);
 }
