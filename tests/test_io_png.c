@@ -486,6 +486,67 @@ static unsigned char *sample_png(size_t *len)
 	return buf;
 }
 
+static uint32_t png_crc(const unsigned char *p, size_t n)
+{
+	uint32_t c = 0xffffffffu;
+	while (n--) {
+		c ^= *p++;
+		for (int k = 0; k < 8; k++)
+			c = c >> 1 ^ (0xedb88320u & (0u - (c & 1)));
+	}
+	return c ^ 0xffffffffu;
+}
+
+static void png_read__huge_ancillary_chunk__refused_before_allocating(void **state)
+{
+	(void)state;
+	struct em_image img;
+	struct em_image_meta meta;
+	char detail[EM_DETAIL_MAX];
+	/* fuzz_png's 41 bytes: a 4x2 palette header, then an sPLT chunk that
+	 * says it holds 2113929228 bytes; libpng 1.6.39 allocated them */
+	static const unsigned char bomb[] = {
+		0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+		0, 0, 0, 4, 0, 0, 0, 2, 2, 3, 0, 0, 0, 0x02, 0xc6, 0x95, 0xf0,
+		0x7e, 0, 0, 0x0c, 's', 'P', 'L', 'T',
+	};
+	assert_int_equal(read_bytes(bomb, sizeof bomb, NULL, &img, &meta, detail), EM_ERR_FORMAT);
+	assert_string_equal(detail, "chunk too large (needs 2113929229 bytes, limit 8000000)");
+	assert_null(img.px);
+	/* a whole 9 MB sPLT chunk (valid CRC) in a good file is skipped */
+	size_t len, n = 9000000;
+	unsigned char *good = sample_png(&len);
+	unsigned char *buf = malloc(len + n + 12);
+	assert_non_null(buf);
+	size_t at = 8 + 25; /* after IHDR */
+	memcpy(buf, good, at);
+	unsigned char *c = buf + at;
+	c[0] = (unsigned char)(n >> 24), c[1] = (unsigned char)(n >> 16);
+	c[2] = (unsigned char)(n >> 8), c[3] = (unsigned char)n;
+	memcpy(c + 4, "sPLT", 4);
+	memset(c + 8, 1, n);
+	memcpy(c + 8, "pal\0\x08", 5);
+	uint32_t crc = png_crc(c + 4, n + 4);
+	c[8 + n] = (unsigned char)(crc >> 24), c[9 + n] = (unsigned char)(crc >> 16);
+	c[10 + n] = (unsigned char)(crc >> 8), c[11 + n] = (unsigned char)crc;
+	memcpy(c + 12 + n, good + at, len - at);
+	assert_int_equal(read_bytes(buf, len + n + 12, NULL, &img, &meta, detail), EM_OK);
+	assert_int_equal(img.width, 5);
+	assert_string_equal(meta.layout, "latlong");
+	em_image_release(&img);
+	/* ... and a 9 MB text chunk is refused, not allocated */
+	memcpy(c + 4, "tEXt", 4);
+	memcpy(c + 8, "Comment\0", 8);
+	crc = png_crc(c + 4, n + 4);
+	c[8 + n] = (unsigned char)(crc >> 24), c[9 + n] = (unsigned char)(crc >> 16);
+	c[10 + n] = (unsigned char)(crc >> 8), c[11 + n] = (unsigned char)crc;
+	assert_int_equal(read_bytes(buf, len + n + 12, NULL, &img, &meta, detail), EM_ERR_FORMAT);
+	assert_string_equal(detail, "chunk too large (needs 9000001 bytes, limit 8000000)");
+	assert_null(img.px);
+	free(buf);
+	free(good);
+}
+
 static void png_read__every_truncation__format_error(void **state)
 {
 	(void)state;
@@ -895,6 +956,7 @@ int main(void)
 		cmocka_unit_test(png_read__ztxt_layout__in_meta),
 		cmocka_unit_test(png_read__itxt_layout_after_idat__in_meta),
 		cmocka_unit_test(png_read__huge_header__range_before_allocating),
+		cmocka_unit_test(png_read__huge_ancillary_chunk__refused_before_allocating),
 		cmocka_unit_test(png_read__over_caller_cap__range),
 		cmocka_unit_test(png_read__every_truncation__format_error),
 		cmocka_unit_test(png_read__zero_length__empty_file),

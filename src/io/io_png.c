@@ -40,6 +40,16 @@ const char *em_png_version(void)
 
 /* ---- detail, callbacks ---- */
 
+/* libpng 1.6.39 allocates a tEXt, zTXt, iTXt, sPLT, pCAL, sCAL or eXIf
+ * chunk's declared length (plus one) before reading it, past its own chunk
+ * limit: a 41-byte file asked for 2 GiB (fuzz_png). Nothing libpng needs
+ * for an image envmap accepts (rows of at most 65536 texels, zlib state,
+ * the palette) comes near that limit, so png_cb_malloc refuses a bigger
+ * request: libpng skips an sPLT, pCAL, sCAL or eXIf chunk with a warning;
+ * a text chunk that big is an error ("chunk too large"), not "out of
+ * memory". */
+#define PNG_ALLOC_MAX ((png_alloc_size_t)8000000)
+
 struct png_io {
 	FILE *f;
 	char *detail;
@@ -47,6 +57,7 @@ struct png_io {
 	uint64_t bytes;   /* read so far */
 	bool io_error;    /* the FILE failed: EM_ERR_IO, errno in saved_errno */
 	bool oom;         /* an allocation inside libpng failed */
+	uint64_t refused; /* a request over PNG_ALLOC_MAX (a chunk's length) */
 	int saved_errno;
 };
 
@@ -57,6 +68,10 @@ static void png_cb_error(png_structp png, png_const_charp msg)
 	if (io->io_error)
 		em_detail(io->detail, io->detail_len, "%s",
 			  strerror(io->saved_errno ? io->saved_errno : EIO));
+	else if (io->refused)
+		em_detail(io->detail, io->detail_len, "chunk too large (needs %llu "
+			  "bytes, limit %llu)", (unsigned long long)io->refused,
+			  (unsigned long long)PNG_ALLOC_MAX);
 	else
 		em_detail(io->detail, io->detail_len, "%s",
 			  msg && *msg ? msg : "libpng error");
@@ -71,6 +86,12 @@ static void png_cb_warning(png_structp png, png_const_charp msg)
 
 static png_voidp png_cb_malloc(png_structp png, png_alloc_size_t n)
 {
+	if (n > PNG_ALLOC_MAX) {
+		struct png_io *io = png_get_mem_ptr(png);
+		if (io)
+			io->refused = n;
+		return NULL;
+	}
 	void *p = malloc(n);
 	if (!p) {
 		struct png_io *io = png_get_mem_ptr(png);
@@ -364,7 +385,8 @@ static enum em_err png_read_body(struct png_rd *r)
 	/* libpng's own size limits are raised to the format's so that our cap
 	 * (em_image_check_size below) decides and reports EM_ERR_RANGE rather
 	 * than libpng's "invalid IHDR data". Ancillary chunks keep libpng's
-	 * defaults: at most 1000 cached, 8 MB each (zTXt/iCCP bombs). */
+	 * defaults: at most 1000 cached, 8 MB each (zTXt/iCCP bombs; the
+	 * chunks libpng reads whole are held to 8 MB by png_cb_malloc). */
 	png_set_user_limits(png, PNG_UINT_31_MAX, PNG_UINT_31_MAX);
 	png_read_info(png, info);
 
