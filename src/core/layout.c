@@ -9,6 +9,7 @@
 #include "envmap/cube.h"
 #include "envmap/layout.h"
 #include "layout_def.h"
+#include "simd.h"
 
 #define PI 3.14159265358979323846
 
@@ -424,6 +425,7 @@ void em_layout_dir_to_pos(const struct em_layout_geom *g, struct em_vec3 unit,
 	*y = loc.y;
 }
 
+EM_SIMD_CLONES
 void em_layout_dir_to_pos_n(const struct em_layout_geom *g, int n,
 			    const struct em_vec3 *unit, double *x, double *y)
 {

@@ -6,6 +6,7 @@
 #include "envmap/cube.h"
 #include "envmap/layout.h"
 #include "layout_def.h"
+#include "simd.h"
 
 /* Face order +X -X +Y -Y +Z -Z. */
 const struct cube_place em_layout_place_hcross[6] = {
@@ -134,6 +135,7 @@ static void cube_cell_row(const struct em_layout_geom *g, int f, int xf,
 	}
 }
 
+EM_SIMD_CLONES
 void em_layout_texel_row(const struct em_layout_geom *g, int col0, int row,
 			 int n, struct em_vec3 *dirs, double *sa, bool *ok)
 {

@@ -10,6 +10,7 @@
 #include "envmap/cube.h"
 #include "envmap/sample.h"
 #include "sampler_def.h"
+#include "simd.h"
 
 #define PI 3.14159265358979323846
 
@@ -157,15 +158,10 @@ static int locate(const struct em_sampler *s, struct em_vec3 d, double *px,
 	return 0;
 }
 
-/* log2 of v to within 2e-6 (the mip level's blend weight needs no
- * more) where log2_core_ok(v), branch-free so that batches vectorise:
- * exponent bits plus 2/ln 2 atanh(u), u = (m - 1) / (m + 1), m in
- * [sqrt(1/2), sqrt(2)). */
-static inline bool log2_core_ok(double v)
-{
-	return v >= 0x1p-1000 && v <= 0x1p1000;
-}
-
+/* log2 of v in [2^-1000, 2^1000] to within 2e-6 (the mip level's blend
+ * weight needs no more), branch-free so that batches vectorise: exponent
+ * bits plus 2/ln 2 atanh(u), u = (m - 1) / (m + 1), m in [sqrt(1/2),
+ * sqrt(2)). */
 static inline double log2_core(double v)
 {
 	uint64_t b;
@@ -284,12 +280,12 @@ static void locate_n(const struct em_sampler *s, int m, const struct em_vec3 *d,
 static void levels_n(int m, const float *fp, struct batch *q)
 {
 	for (int i = 0; i < m; i++) {
+		/* clamped into log2_core's range: beyond it any level is the
+		 * first or the last */
 		double v = (double)fp[i] / q->sa[i];
+		v = v < 0x1p-1000 ? 0x1p-1000 : v > 0x1p1000 ? 0x1p1000 : v;
 		q->lod[i] = fp[i] > 0.0f ? 0.5 * log2_core(v) : 0.0;
 	}
-	for (int i = 0; i < m; i++) /* rare: outside log2_core's range */
-		if (fp[i] > 0.0f && !log2_core_ok((double)fp[i] / q->sa[i]))
-			q->lod[i] = 0.5 * log2((double)fp[i] / q->sa[i]);
 }
 
 /* The top-left taps and the rows below them, at the levels used. */
@@ -344,13 +340,7 @@ static void evaluate(const struct em_sampler *s, enum em_filter filter,
 	finish(acc, rgba);
 }
 
-void em_sampler_sample(const struct em_sampler *s, enum em_filter filter,
-		       struct em_vec3 dir, double footprint, float rgba[4])
-{
-	float fp = (float)footprint;
-	em_sampler_sample_n(s, filter, 1, &dir, &fp, rgba, NULL);
-}
-
+EM_SIMD_CLONES
 void em_sampler_sample_n(const struct em_sampler *s, enum em_filter filter,
 			 int n, const struct em_vec3 *dirs, const float *fp,
 			 float *rgba, float *texel_sa)
@@ -373,4 +363,11 @@ void em_sampler_sample_n(const struct em_sampler *s, enum em_filter filter,
 			for (int i = 0; i < m; i++)
 				texel_sa[b + i] = (float)q.sa[i];
 	}
+}
+
+void em_sampler_sample(const struct em_sampler *s, enum em_filter filter,
+		       struct em_vec3 dir, double footprint, float rgba[4])
+{
+	float fp = (float)footprint;
+	em_sampler_sample_n(s, filter, 1, &dir, &fp, rgba, NULL);
 }
