@@ -23,6 +23,7 @@ struct em_bake_opts {
 	uint64_t seed;
 	float background[3];             /* radiance of escaping rays ... */
 	const struct em_sampler *bg_map; /* ... or this map's (bilinear); not owned */
+	int64_t max_texels;              /* textures bigger are refused; <= 0: default */
 };
 
 #define EM_BAKE_WARN_MAX 16

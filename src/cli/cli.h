@@ -127,6 +127,12 @@ struct cli_map {
 int cli_map_load(struct cli_map *m, const char *path, const char *from,
 		 const struct em_read_opts *ro, bool mips);
 void cli_map_release(struct cli_map *m);
+/* --max-texels N into ro (the cap on an input's texels, checked before
+ * allocating), or a usage error of cmd (printed). */
+int cli_parse_max_texels(const char *cmd, const char *arg,
+			 struct em_read_opts *ro);
+#define CLI_MAX_TEXELS_HELP \
+	"      --max-texels N      refuse larger inputs (default 268435456)\n"
 /* Layout name or a usage error of cmd (printed). */
 int cli_parse_layout(const char *cmd, const char *name, enum em_layout *out);
 /* pattern with %<key> replaced by value; false if it does not fit. */

@@ -13,7 +13,7 @@
 #include "envmap/bake.h"
 
 enum { OPT_ORIGIN = 1, OPT_SPP, OPT_SEED, OPT_SHADE, OPT_BOUNCES, OPT_BG,
-       OPT_BG_FROM, OPT_PROGRESS, OPT_HELP };
+       OPT_BG_FROM, OPT_PROGRESS, OPT_MAX_TEXELS, OPT_HELP };
 
 static const struct cli_opt bake_opts[] = {
 	CLI_OUTPUT_OPTS,
@@ -21,7 +21,8 @@ static const struct cli_opt bake_opts[] = {
 	{ "seed", 0, true, OPT_SEED }, { "shade", 0, true, OPT_SHADE },
 	{ "bounces", 0, true, OPT_BOUNCES }, { "background", 0, true, OPT_BG },
 	{ "background-from", 0, true, OPT_BG_FROM },
-	{ "progress", 0, false, OPT_PROGRESS }, { "help", 'h', false, OPT_HELP },
+	{ "progress", 0, false, OPT_PROGRESS }, { "max-texels", 0, true, OPT_MAX_TEXELS },
+	{ "help", 'h', false, OPT_HELP },
 	{ NULL, 0, false, 0 },
 };
 
@@ -46,6 +47,8 @@ void cli_bake_help(FILE *f)
 	      "      --background MAP    ... or an environment map of any layout\n"
 	      "      --background-from L the background map's layout\n"
 	      "      --progress          progress on stderr even when it is not a terminal\n"
+	      "      --max-texels N      refuse larger textures and background maps\n"
+	      "                          (default 268435456)\n"
 	      "  -h, --help              show this help\n", f);
 }
 
@@ -53,6 +56,7 @@ struct bake {
 	struct cli_output out;
 	const char *scene, *bg, *bg_from;
 	struct em_bake_opts bo;
+	struct em_read_opts rd;
 	bool origin_set, progress;
 	long spp;
 };
@@ -120,6 +124,11 @@ static int parse_options(struct bake *b, int argc, char **argv)
 		case OPT_BG: b->bg = arg; break;
 		case OPT_BG_FROM: b->bg_from = arg; break;
 		case OPT_PROGRESS: b->progress = true; break;
+		case OPT_MAX_TEXELS:
+			if (cli_parse_max_texels("bake", arg, &b->rd))
+				return EM_EXIT_USAGE;
+			b->bo.max_texels = b->rd.max_texels;
+			break;
 		case OPT_HELP: cli_bake_help(stdout); return -1;
 		default:
 			if (cli_output_option(&b->out, "bake", id, arg))
@@ -168,9 +177,7 @@ static int load_background(struct bake *b, struct cli_map *map)
 			b->bo.background[k] = (float)c[k];
 		return EM_EXIT_OK;
 	}
-	struct em_read_opts ro;
-	em_read_opts_init(&ro);
-	int rc = cli_map_load(map, b->bg, b->bg_from, &ro, false);
+	int rc = cli_map_load(map, b->bg, b->bg_from, &b->rd, false);
 	if (rc == EM_EXIT_OK)
 		b->bo.bg_map = map->sampler;
 	return rc;
@@ -288,6 +295,7 @@ int cli_bake(int argc, char **argv)
 	b.bo.shade = EM_SHADE_PATH;
 	b.bo.bounces = 8;
 	b.bo.seed = 1;
+	em_read_opts_init(&b.rd);
 	int rc = parse_options(&b, argc, argv);
 	if (rc == -1)
 		return EM_EXIT_OK;

@@ -37,7 +37,7 @@ void cli_convert_help(FILE *f)
 	      "      --rotate Y[,P[,R]]  rotate the environment: yaw about +Y, pitch\n"
 	      "                          about +X, roll about +Z, in degrees\n"
 	      "      --flip x|y|z        mirror the environment along an axis\n"
-	      "      --max-texels N      refuse larger inputs (default 268435456)\n"
+	      CLI_MAX_TEXELS_HELP
 	      "  -h, --help              show this help\n", f);
 }
 
@@ -140,7 +140,6 @@ static int parse_options(struct convert *c, int argc, char **argv,
 	struct cli_parser p;
 	const char *arg;
 	int id;
-	long v;
 	cli_parser_init(&p, "convert", argc, argv);
 	while ((id = cli_next(&p, convert_opts, &arg)) != CLI_END) {
 		switch (id) {
@@ -162,10 +161,8 @@ static int parse_options(struct convert *c, int argc, char **argv,
 			em_mirror(c->ro.m, arg[0] - 'x');
 			break;
 		case OPT_MAX_TEXELS:
-			if (cli_parse_long(arg, &v) != EM_OK || v < 1)
-				return cli_usage_error("convert", "'%s': --max-texels must be a "
-						       "positive number", arg);
-			c->rd.max_texels = v;
+			if (cli_parse_max_texels("convert", arg, &c->rd))
+				return EM_EXIT_USAGE;
 			break;
 		case OPT_HELP: cli_convert_help(stdout); return -1;
 		default:

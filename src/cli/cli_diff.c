@@ -7,19 +7,21 @@
 #include "cli.h"
 #include "envmap/measure.h"
 
-enum { OPT_FROM_A = 1, OPT_FROM_B, OPT_TOL, OPT_JSON, OPT_QUIET, OPT_HELP };
+enum { OPT_FROM_A = 1, OPT_FROM_B, OPT_TOL, OPT_JSON, OPT_QUIET, OPT_MAX_TEXELS,
+       OPT_HELP };
 
 static const struct cli_opt diff_opts[] = {
 	{ "from-a", 0, true, OPT_FROM_A }, { "from-b", 0, true, OPT_FROM_B },
 	{ "tolerance", 't', true, OPT_TOL }, { "json", 0, false, OPT_JSON },
-	{ "quiet", 'q', false, OPT_QUIET }, { "help", 'h', false, OPT_HELP },
+	{ "quiet", 'q', false, OPT_QUIET }, { "max-texels", 0, true, OPT_MAX_TEXELS },
+	{ "help", 'h', false, OPT_HELP },
 	{ NULL, 0, false, 0 },
 };
 
 void cli_diff_help(FILE *f)
 {
 	fputs("usage: envmap diff A B [--from-a LAYOUT] [--from-b LAYOUT]\n"
-	      "                       [--tolerance T] [--json] [--quiet]\n"
+	      "                       [--tolerance T] [--json] [--quiet] [--max-texels N]\n"
 	      "\n"
 	      "Compare two maps of any layouts and sizes in direction space: both are\n"
 	      "area-filtered at the texel centres of a common cube (face = the larger\n"
@@ -31,6 +33,7 @@ void cli_diff_help(FILE *f)
 	      "                     same when tone-mapped RMSE <= T (default 40dB)\n"
 	      "      --json         one JSON object\n"
 	      "  -q, --quiet        print nothing, only the exit status\n"
+	      "      --max-texels N refuse larger maps (default 268435456)\n"
 	      "\n"
 	      "Exit status: 0 same within tolerance, 1 different, 2 trouble.\n", f);
 }
@@ -42,6 +45,8 @@ int cli_diff(int argc, char **argv)
 	const char *tol = "40dB";
 	bool json = false, quiet = false;
 	int id, n = 0;
+	struct em_read_opts ro;
+	em_read_opts_init(&ro);
 	cli_parser_init(&p, "diff", argc, argv);
 	while ((id = cli_next(&p, diff_opts, &arg)) != CLI_END) {
 		switch (id) {
@@ -56,6 +61,10 @@ int cli_diff(int argc, char **argv)
 		case OPT_TOL: tol = arg; break;
 		case OPT_JSON: json = true; break;
 		case OPT_QUIET: quiet = true; break;
+		case OPT_MAX_TEXELS:
+			if (cli_parse_max_texels("diff", arg, &ro))
+				return EM_EXIT_USAGE;
+			break;
 		case OPT_HELP: cli_diff_help(stdout); return EM_EXIT_OK;
 		}
 	}
@@ -70,8 +79,6 @@ int cli_diff(int argc, char **argv)
 		return cli_usage_error("diff", "'%s': tolerance is NdB (PSNR) or a "
 				       "non-negative RMSE", tol);
 	struct cli_map m[2] = { { 0 }, { 0 } };
-	struct em_read_opts ro;
-	em_read_opts_init(&ro);
 	for (int k = 0; k < 2; k++) {
 		int rc = cli_map_load(&m[k], paths[k], from[k], &ro, true);
 		if (rc) {

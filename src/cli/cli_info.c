@@ -4,16 +4,17 @@
 #include "cli.h"
 #include "envmap/measure.h"
 
-enum { OPT_FROM = 1, OPT_JSON, OPT_HELP };
+enum { OPT_FROM = 1, OPT_JSON, OPT_MAX_TEXELS, OPT_HELP };
 
 static const struct cli_opt info_opts[] = {
 	{ "from", 'f', true, OPT_FROM }, { "json", 0, false, OPT_JSON },
-	{ "help", 'h', false, OPT_HELP }, { NULL, 0, false, 0 },
+	{ "max-texels", 0, true, OPT_MAX_TEXELS }, { "help", 'h', false, OPT_HELP },
+	{ NULL, 0, false, 0 },
 };
 
 void cli_info_help(FILE *f)
 {
-	fputs("usage: envmap info MAP... [--from LAYOUT] [--json]\n"
+	fputs("usage: envmap info MAP... [--from LAYOUT] [--json] [--max-texels N]\n"
 	      "\n"
 	      "Print a map's format, size, channels, pixel type, compression, layout\n"
 	      "(and how it was found) with its face size, per-channel min/max/mean,\n"
@@ -22,6 +23,7 @@ void cli_info_help(FILE *f)
 	      "\n"
 	      "  -f, --from LAYOUT  the map's layout, when the file does not tell\n"
 	      "      --json         one JSON object per map\n"
+	      "      --max-texels N refuse larger maps (default 268435456)\n"
 	      "  -h, --help         show this help\n", f);
 }
 
@@ -97,6 +99,8 @@ int cli_info(int argc, char **argv)
 	const char *arg, *from = NULL;
 	bool json = false;
 	int id, rc = EM_EXIT_OK, nmaps = 0;
+	struct em_read_opts ro;
+	em_read_opts_init(&ro);
 	cli_parser_init(&p, "info", argc, argv);
 	while ((id = cli_next(&p, info_opts, &arg)) != CLI_END) {
 		if (id == CLI_BAD)
@@ -105,6 +109,8 @@ int cli_info(int argc, char **argv)
 			from = arg;
 		if (id == OPT_JSON)
 			json = true;
+		if (id == OPT_MAX_TEXELS && cli_parse_max_texels("info", arg, &ro))
+			return EM_EXIT_USAGE;
 		if (id == OPT_HELP) {
 			cli_info_help(stdout);
 			return EM_EXIT_OK;
@@ -115,8 +121,6 @@ int cli_info(int argc, char **argv)
 	if (nmaps == 0)
 		return cli_usage_error("info", "info: no map given");
 	cli_parser_init(&p, "info", argc, argv);
-	struct em_read_opts ro;
-	em_read_opts_init(&ro);
 	while ((id = cli_next(&p, info_opts, &arg)) != CLI_END) {
 		if (id != CLI_POSITIONAL)
 			continue;

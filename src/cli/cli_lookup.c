@@ -8,7 +8,8 @@
 #include "cli.h"
 #include "envmap/cube.h"
 
-enum { OPT_LAYOUT = 1, OPT_SIZE, OPT_REFLECT, OPT_FROM, OPT_FILTER, OPT_HELP };
+enum { OPT_LAYOUT = 1, OPT_SIZE, OPT_REFLECT, OPT_FROM, OPT_FILTER, OPT_MAX_TEXELS,
+       OPT_HELP };
 
 static const struct cli_opt lookup_opts[] = {
 	{ "layout", 'l', true, OPT_LAYOUT },
@@ -16,6 +17,7 @@ static const struct cli_opt lookup_opts[] = {
 	{ "reflect", 'r', false, OPT_REFLECT },
 	{ "from", 'f', true, OPT_FROM },
 	{ "filter", 0, true, OPT_FILTER },
+	{ "max-texels", 0, true, OPT_MAX_TEXELS },
 	{ "help", 'h', false, OPT_HELP },
 	{ NULL, 0, false, 0 },
 };
@@ -48,6 +50,7 @@ void cli_lookup_help(FILE *f)
 	      "(a = 0 where the map holds nothing).\n"
 	      "  -f, --from LAYOUT    the map's layout, when the file does not tell\n"
 	      "      --filter F       bilinear (default, seam-correct) or nearest\n"
+	      "      --max-texels N   refuse a larger map (default 268435456)\n"
 	      "  -h, --help           show this help\n"
 	      "\n"
 	      "Exit status: 0 all vectors answered, 1 some were bad, 2 usage error.\n", f);
@@ -273,6 +276,9 @@ int cli_lookup(int argc, char **argv)
 	const char *arg, *layout_name = NULL, *size_arg = NULL, *from = NULL;
 	const char *map_path = NULL, *filter_name = NULL;
 	struct cli_map map = { 0 };
+	struct em_read_opts ro;
+	bool cap = false;
+	em_read_opts_init(&ro);
 	int id;
 	struct lookup *lk = calloc(1, sizeof *lk);
 	char **words = calloc((size_t)argc + 1, sizeof *words);
@@ -300,6 +306,11 @@ int cli_lookup(int argc, char **argv)
 		case OPT_FROM: from = arg; break;
 		case OPT_FILTER: filter_name = arg; break;
 		case OPT_SIZE: size_arg = arg; break;
+		case OPT_MAX_TEXELS:
+			if (cli_parse_max_texels("lookup", arg, &ro))
+				goto out;
+			cap = true;
+			break;
 		case OPT_REFLECT: lk->reflect = true; lk->arity = 6; break;
 		case OPT_HELP: cli_lookup_help(stdout); rc = EM_EXIT_OK; goto out;
 		}
@@ -319,16 +330,15 @@ int cli_lookup(int argc, char **argv)
 					"size (name its layout with --from)");
 			goto out;
 		}
-		struct em_read_opts ro;
-		em_read_opts_init(&ro);
 		if ((rc = cli_map_load(&map, map_path, from, &ro, false)) != EM_EXIT_OK)
 			goto out;
 		lk->geom = map.geom;
 		lk->map = map.sampler;
 		goto run;
 	}
-	if (from || filter_name) {
-		cli_usage_error("lookup", "lookup: --from and --filter need a MAP");
+	if (from || filter_name || cap) {
+		cli_usage_error("lookup", "lookup: --from, --filter and --max-texels "
+				"need a MAP");
 		goto out;
 	}
 	if (!layout_name) {

@@ -201,3 +201,14 @@ int cli_size_for_face(enum em_layout l, int face)
 		return face;
 	return 2 * face; /* latlong height 2F (width 4F); disc side 2F */
 }
+
+int cli_parse_max_texels(const char *cmd, const char *arg,
+			 struct em_read_opts *ro)
+{
+	long v;
+	if (cli_parse_long(arg, &v) != EM_OK || v < 1)
+		return cli_usage_error(cmd, "'%s': --max-texels must be a positive "
+				       "number", arg);
+	ro->max_texels = v;
+	return EM_EXIT_OK;
+}

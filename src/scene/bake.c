@@ -25,7 +25,7 @@ enum em_err em_shade_parse(const char *name, enum em_shade *out)
 
 /* ---- textures ---- */
 
-static struct tex *tex_load(const char *path, char *warn, size_t n)
+static struct tex *tex_load(const char *path, int64_t cap, char *warn, size_t n)
 {
 	struct tex *t = calloc(1, sizeof *t);
 	struct em_image_meta meta;
@@ -41,7 +41,10 @@ static struct tex *tex_load(const char *path, char *warn, size_t n)
 		free(t);
 		return NULL;
 	}
-	enum em_err e = em_io_load(path, NULL, &t->img, &meta, detail, sizeof detail);
+	struct em_read_opts ro;
+	em_read_opts_init(&ro);
+	ro.max_texels = cap;
+	enum em_err e = em_io_load(path, &ro, &t->img, &meta, detail, sizeof detail);
 	if (e != EM_OK) {
 		em_detail(warn, n, "'%s': %s: using the plain colour", path,
 			  *detail ? detail : em_err_str(e));
@@ -179,7 +182,7 @@ enum em_err em_bake_create(struct em_bake **out, const struct em_mesh *mesh,
 			if (!paths[k])
 				continue;
 			char *w = warn[*nwarn < EM_BAKE_WARN_MAX ? *nwarn : EM_BAKE_WARN_MAX - 1];
-			struct tex *t = tex_load(paths[k], w, EM_BAKE_WARN_LEN);
+			struct tex *t = tex_load(paths[k], o->max_texels, w, EM_BAKE_WARN_LEN);
 			if (!t && *nwarn < EM_BAKE_WARN_MAX)
 				(*nwarn)++;
 			(k ? b->ke_tex : b->kd_tex)[i] = t;

@@ -344,6 +344,18 @@ for e in exr png hdr; do
 	hostile "max-texels-$e-accepted" 0 0 '' -- \
 		convert "small.$e" -o "$OD/out.exr" --to hcross --size 8 --max-texels 8192
 done
+# every command that reads a map takes the cap
+SMALL_CAP="'small.exr': image 128x64 exceeds the limit of 8191 texels"
+hostile max-texels-info-refused 1 0 "$SMALL_CAP" -- info small.exr --max-texels 8191
+hostile max-texels-info-accepted 0 - '' -- info small.exr --max-texels 8192
+hostile max-texels-diff-refused 2 0 "$SMALL_CAP" -- diff small.exr small.png --max-texels 8191
+hostile max-texels-diff-accepted 0 - '' -- diff small.exr small.exr --max-texels 8192
+hostile max-texels-lookup-refused 1 0 "$SMALL_CAP" -- lookup small.exr --max-texels 8191 0,0,1
+hostile max-texels-lookup-accepted 0 1 '' -- lookup small.exr --max-texels 8192 0,0,1
+printf 'v -1 -1 -2\nv 1 -1 -2\nv 0 1 -2\nf 1 2 3\n' >"$IN/bg.obj"
+hostile max-texels-bake-background 1 0 "$SMALL_CAP" -- \
+	bake bg.obj --background small.exr --max-texels 8191 \
+	-o "$OD/keep.exr" --to hcross --size 4 --shade albedo
 
 # ==== 3. images that fit no layout ====
 py_hostile layout-odd-info 1 0 "'odd.png': 1001x750 matches no layout's shape .*--from" -- info odd.png
