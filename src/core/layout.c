@@ -426,7 +426,7 @@ void em_layout_dir_to_pos(const struct em_layout_geom *g, struct em_vec3 unit,
 }
 
 EM_SIMD_CLONES
-void em_layout_dir_to_pos_n(const struct em_layout_geom *g, int n,
+static void dir_to_pos_n(const struct em_layout_geom *g, int n,
 			    const struct em_vec3 *unit, double *x, double *y)
 {
 	struct em_layout_loc loc;
@@ -441,4 +441,10 @@ void em_layout_dir_to_pos_n(const struct em_layout_geom *g, int n,
 		x[i] = loc.x;
 		y[i] = loc.y;
 	}
+}
+
+void em_layout_dir_to_pos_n(const struct em_layout_geom *g, int n,
+			    const struct em_vec3 *unit, double *x, double *y)
+{
+	dir_to_pos_n(g, n, unit, x, y);
 }

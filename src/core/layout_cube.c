@@ -136,7 +136,7 @@ static void cube_cell_row(const struct em_layout_geom *g, int f, int xf,
 }
 
 EM_SIMD_CLONES
-void em_layout_texel_row(const struct em_layout_geom *g, int col0, int row,
+static void texel_row(const struct em_layout_geom *g, int col0, int row,
 			 int n, struct em_vec3 *dirs, double *sa, bool *ok)
 {
 	const struct layout_def *d = em_layout_def(g->layout);
@@ -163,5 +163,11 @@ void em_layout_texel_row(const struct em_layout_geom *g, int col0, int row,
 				      sa ? sa + i : NULL);
 		i += m;
 	}
+}
+
+void em_layout_texel_row(const struct em_layout_geom *g, int col0, int row,
+			 int n, struct em_vec3 *dirs, double *sa, bool *ok)
+{
+	texel_row(g, col0, row, n, dirs, sa, ok);
 }
 

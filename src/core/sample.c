@@ -341,7 +341,7 @@ static void evaluate(const struct em_sampler *s, enum em_filter filter,
 }
 
 EM_SIMD_CLONES
-void em_sampler_sample_n(const struct em_sampler *s, enum em_filter filter,
+static void sample_n(const struct em_sampler *s, enum em_filter filter,
 			 int n, const struct em_vec3 *dirs, const float *fp,
 			 float *rgba, float *texel_sa)
 {
@@ -363,6 +363,13 @@ void em_sampler_sample_n(const struct em_sampler *s, enum em_filter filter,
 			for (int i = 0; i < m; i++)
 				texel_sa[b + i] = (float)q.sa[i];
 	}
+}
+
+void em_sampler_sample_n(const struct em_sampler *s, enum em_filter filter,
+			 int n, const struct em_vec3 *dirs, const float *fp,
+			 float *rgba, float *texel_sa)
+{
+	sample_n(s, filter, n, dirs, fp, rgba, texel_sa);
 }
 
 void em_sampler_sample(const struct em_sampler *s, enum em_filter filter,
