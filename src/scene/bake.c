@@ -268,7 +268,7 @@ double em_bake_backface_fraction(const struct em_bake *b, int n)
 		if (isinf(h.t))
 			continue;
 		hit++;
-		double d = h.ng[0] * ray.dir[0] + h.ng[1] * ray.dir[1] + h.ng[2] * ray.dir[2];
+		double d = (double)(h.ng[0] * ray.dir[0] + h.ng[1] * ray.dir[1] + h.ng[2] * ray.dir[2]);
 		back += d > 0;
 	}
 	return hit ? (double)back / n : 0.0;

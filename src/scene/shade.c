@@ -84,9 +84,9 @@ static void material_at(const struct em_bake *b, uint32_t t, double u, double v,
 	if (have_uv)
 		tri_uv(m, t, u, v, uv);
 	for (int k = 0; k < 3; k++) {
-		s->kd[k] = mat->kd[k];
-		s->ke[k] = mat->ke[k];
-		s->ks[k] = mat->ks[k];
+		s->kd[k] = (double)mat->kd[k];
+		s->ke[k] = (double)mat->ke[k];
+		s->ks[k] = (double)mat->ks[k];
 	}
 	if (mi >= 0 && have_uv && b->kd_tex[mi]) {
 		tex_sample(b->kd_tex[mi], uv[0], uv[1], c);
@@ -109,7 +109,7 @@ void em_shade_surface(const struct em_bake *b, const double org[3],
 	const struct em_mesh *m = b->m;
 	for (int k = 0; k < 3; k++) {
 		s->p[k] = org[k] + (double)h->t * dir[k];
-		s->ng[k] = h->ng[k];
+		s->ng[k] = (double)h->ng[k];
 	}
 	unit3(s->ng);
 	if (dot3(s->ng, dir) > 0) /* two-sided: face the viewer */
@@ -118,7 +118,7 @@ void em_shade_surface(const struct em_bake *b, const double org[3],
 	memcpy(s->n, s->ng, sizeof s->n);
 	if (m->tri_nrm) {
 		const uint32_t *ix = m->tri_nrm + 3 * (size_t)h->tri;
-		double w[3] = { 1 - h->u - h->v, h->u, h->v }, n[3] = { 0, 0, 0 };
+		double w[3] = { (double)(1 - h->u - h->v), (double)h->u, (double)h->v }, n[3] = { 0, 0, 0 };
 		bool ok = true;
 		for (int k = 0; k < 3; k++) {
 			if (ix[k] == EM_OBJ_NONE) {
@@ -135,14 +135,14 @@ void em_shade_surface(const struct em_bake *b, const double org[3],
 			memcpy(s->n, n, sizeof n);
 		}
 	}
-	material_at(b, h->tri, h->u, h->v, s);
+	material_at(b, h->tri, (double)h->u, (double)h->v, s);
 }
 
 void em_shade_background(const struct em_bake *b, const double dir[3], double out[3])
 {
 	if (!b->o.bg_map) {
 		for (int k = 0; k < 3; k++)
-			out[k] = b->o.background[k];
+			out[k] = (double)b->o.background[k];
 		return;
 	}
 	float c[4];
@@ -190,8 +190,8 @@ static uint32_t sample_light(const struct em_bake *b, struct rng *r,
 	uv[1] = s * a;
 	const uint32_t *ix = b->m->tri + 3 * (size_t)t;
 	for (int k = 0; k < 3; k++) {
-		double p0 = b->m->pos[3 * (size_t)ix[0] + k], p1 = b->m->pos[3 * (size_t)ix[1] + k];
-		double p2 = b->m->pos[3 * (size_t)ix[2] + k];
+		double p0 = (double)b->m->pos[3 * (size_t)ix[0] + k], p1 = (double)b->m->pos[3 * (size_t)ix[1] + k];
+		double p2 = (double)b->m->pos[3 * (size_t)ix[2] + k];
 		q[k] = (1 - uv[0] - uv[1]) * p0 + uv[0] * p1 + uv[1] * p2;
 	}
 	return t;
@@ -268,8 +268,8 @@ void em_shade_path(struct em_bake *b, const struct em_ray *primary,
 	bool specular = true;
 	struct em_hit h = *first;
 	for (int k = 0; k < 3; k++) {
-		org[k] = primary->org[k];
-		dir[k] = primary->dir[k];
+		org[k] = (double)primary->org[k];
+		dir[k] = (double)primary->dir[k];
 	}
 	unit3(dir);
 	L[0] = L[1] = L[2] = 0;
@@ -325,7 +325,7 @@ void em_shade_path(struct em_bake *b, const struct em_ray *primary,
 		struct em_ray next;
 		set_ray(&next, s.p, s.ng, nd, b->eps);
 		for (int k = 0; k < 3; k++) {
-			org[k] = next.org[k];
+			org[k] = (double)next.org[k];
 			dir[k] = nd[k];
 		}
 		(*rays)++;
