@@ -42,8 +42,11 @@ static bool is_identity(const double m[3][3])
 	return m[0][0] == 1.0 && m[1][1] == 1.0 && m[2][2] == 1.0;
 }
 
-static struct em_vec3 apply(const double m[3][3], struct em_vec3 d)
+/* d turned by m, or d itself for NULL (the identity, found once). */
+static struct em_vec3 apply(const double (*m)[3], struct em_vec3 d)
 {
+	if (!m)
+		return d;
 	return em_vec3(m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z,
 		       m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z,
 		       m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z);
@@ -145,12 +148,13 @@ static void accumulate(double acc[4], const float *r, int cnt)
 
 /* Samples the npend texels' queued sub-samples in one call and adds each
  * texel's run to its accumulator. */
-static void flush(const struct em_source *src, struct work *w, int ns,
+static void flush(const struct em_source *src, struct work *w, int *ns,
 		  int *npend)
 {
 	float *srgba = w->rgba + 4 * CHUNK;
-	if (ns > 0)
-		src->radiance(src->ctx, ns, w->dirs + CHUNK, w->fp + CHUNK, srgba, NULL);
+	if (*ns > 0)
+		src->radiance(src->ctx, *ns, w->dirs + CHUNK, w->fp + CHUNK, srgba, NULL);
+	*ns = 0;
 	for (int p = 0; p < *npend; p++) {
 		int c = w->pend[p];
 		accumulate(w->acc[c], srgba, w->count[c]);
@@ -166,7 +170,8 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 		     const struct em_resample_opts *o, struct work *w, int row,
 		     int col0, int ncols, struct em_image *out, int out_row)
 {
-	bool area = o->filter == EM_FILTER_AREA, ident = is_identity(o->m);
+	bool area = o->filter == EM_FILTER_AREA;
+	const double (*m)[3] = is_identity(o->m) ? NULL : o->m;
 	int n = 0, max = clamp_sub(o);
 	int forced = o->spp > 1 ? (int)ceil(sqrt((double)o->spp) - 1e-9) : 0;
 	if (forced > MAX_SUB)
@@ -190,7 +195,7 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 		if (forced > 1)
 			continue; /* only the k x k pass: no centre sample */
 		w->centre[c] = n;
-		w->dirs[n] = ident ? w->texel[c] : apply(o->m, w->texel[c]);
+		w->dirs[n] = apply(m, w->texel[c]);
 		w->fp[n++] = w->omega[c];
 	}
 	if (n > 0)
@@ -206,7 +211,7 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 		if (k == 1)
 			continue;
 		if (ns + k * k > SUBCAP)
-			flush(src, w, ns, &npend), ns = 0;
+			flush(src, w, &ns, &npend);
 		float fp = w->omega[c] / (float)(k * k);
 		struct em_vec3 *sd = w->dirs + CHUNK;
 		float *sfp = w->fp + CHUNK;
@@ -220,7 +225,7 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 				if (!em_layout_pos_to_dir(g, col0 + c + (a + jx) / k,
 							  row + (b + jy) / k, &e))
 					continue;
-				sd[ns + got] = ident ? e : apply(o->m, e);
+				sd[ns + got] = apply(m, e);
 				sfp[ns + got++] = fp;
 			}
 		if (got) {
@@ -233,7 +238,7 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 			w->count[c] = 0;
 		} /* else keep the centre sample */
 	}
-	flush(src, w, ns, &npend);
+	flush(src, w, &ns, &npend);
 	for (int c = 0; c < ncols; c++) {
 		float *t = em_image_at(out, col0 + c, out_row);
 		if (!w->count[c]) {

@@ -140,22 +140,16 @@ static inline void bilinear(const struct em_sampler *s, int f, int level,
 	memcpy(acc, r, sizeof r);
 }
 
-/* Plane and level-0 plane position of a unit direction; single-image
- * layouts come with their position (px, py) found already. */
-static int locate(const struct em_sampler *s, struct em_vec3 d, double *px,
-		  double *py, double *aux)
+/* Cube layouts: the face of a unit direction, its face coordinates
+ * (a, b) and its level-0 position in that face's plane. */
+static int locate_cube(const struct em_sampler *s, struct em_vec3 d, double *px,
+		       double *py, double *a, double *b)
 {
-	if (s->kind == K_CUBE) {
-		double a, b;
-		int f = (int)em_cube_dir_to_face(d, &a, &b);
-		int n = s->g.size;
-		*px = s->endpoint ? a * (n - 1) + 0.5 : a * n;
-		*py = s->endpoint ? b * (n - 1) + 0.5 : b * n;
-		aux[0] = a;
-		aux[1] = b;
-		return f;
-	}
-	return 0;
+	int f = (int)em_cube_dir_to_face(d, a, b);
+	int n = s->g.size;
+	*px = s->endpoint ? *a * (n - 1) + 0.5 : *a * n;
+	*py = s->endpoint ? *b * (n - 1) + 0.5 : *b * n;
+	return f;
 }
 
 /* log2 of v in [2^-1000, 2^1000] to within 2e-6 (the mip level's blend
@@ -178,23 +172,28 @@ static inline double log2_core(double v)
 	return e + p * 1.4426950408889634;
 }
 
+/* Latlong texels: dlat dlon cos(lat), no smaller than at the pole row. */
+static inline double latlong_texel_sa(const struct em_sampler *s, struct em_vec3 d)
+{
+	double c = sqrt(d.x * d.x + d.z * d.z);
+	return s->texel_dlat_dlon * (c > s->pole_cos ? c : s->pole_cos);
+}
+
+/* Solid angle of the source texel at a sample (a, b: cube face
+ * coordinates). */
 static double solid_angle_at(const struct em_sampler *s, struct em_vec3 d,
-			     double px, double py, const double *aux)
+			     double px, double py, double a, double b)
 {
 	const struct em_layout_geom *g = &s->g;
 	switch (s->kind) {
 	case K_CUBE: {
-		double a = 2 * aux[0] - 1, b = 2 * aux[1] - 1, q = 1 + a * a + b * b;
+		double u = 2 * a - 1, v = 2 * b - 1, q = 1 + u * u + v * v;
 		double e = 2.0 / (s->endpoint ? g->size - 1 : g->size);
 		return e * e / (q * sqrt(q));
 	}
 	case K_LATLONG:
-	case K_EXR_LATLONG: {
-		/* dlat dlon cos(lat), no smaller than at the pole row */
-		double c = sqrt(d.x * d.x + d.z * d.z);
-		c = c > s->pole_cos ? c : s->pole_cos;
-		return s->texel_dlat_dlon * c;
-	}
+	case K_EXR_LATLONG:
+		return latlong_texel_sa(s, d);
 	default: {
 		double sa = em_layout_texel_solid_angle(g, px, py);
 		return sa > 0 ? sa : 4 * PI / ((double)g->width * g->height);
@@ -250,28 +249,24 @@ struct batch {
 static void locate_n(const struct em_sampler *s, int m, const struct em_vec3 *d,
 		     bool want_sa, struct batch *q)
 {
-	if (s->kind != K_CUBE)
+	if (s->kind == K_CUBE) {
+		for (int i = 0; i < m; i++)
+			q->f[i] = locate_cube(s, d[i], &q->px[i], &q->py[i], &q->a[i], &q->b[i]);
+	} else {
 		em_layout_dir_to_pos_n(&s->g, m, d, q->px, q->py);
-	for (int i = 0; i < m; i++) {
-		double aux[2] = { 0.0, 0.0 };
-		q->f[i] = locate(s, d[i], &q->px[i], &q->py[i], aux);
-		q->a[i] = aux[0];
-		q->b[i] = aux[1];
+		memset(q->f, 0, sizeof q->f);
+		memset(q->a, 0, sizeof q->a);
+		memset(q->b, 0, sizeof q->b);
 	}
 	if (!want_sa)
 		return;
 	if (s->kind == K_LATLONG || s->kind == K_EXR_LATLONG) {
-		/* dlat dlon cos(lat), no smaller than at the pole row */
-		for (int i = 0; i < m; i++) {
-			double c = sqrt(d[i].x * d[i].x + d[i].z * d[i].z);
-			q->sa[i] = s->texel_dlat_dlon * (c > s->pole_cos ? c : s->pole_cos);
-		}
+		for (int i = 0; i < m; i++) /* the common case, vectorised */
+			q->sa[i] = latlong_texel_sa(s, d[i]);
 		return;
 	}
-	for (int i = 0; i < m; i++) {
-		double aux[2] = { q->a[i], q->b[i] };
-		q->sa[i] = solid_angle_at(s, d[i], q->px[i], q->py[i], aux);
-	}
+	for (int i = 0; i < m; i++)
+		q->sa[i] = solid_angle_at(s, d[i], q->px[i], q->py[i], q->a[i], q->b[i]);
 }
 
 /* The mip level of each footprint (0 where there is none): trilinear,
