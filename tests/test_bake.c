@@ -18,7 +18,8 @@ static void bake_opts_init__the_documented_defaults(void **state)
 	memset(&o, 0x5a, sizeof o);
 	em_bake_opts_init(&o);
 	assert_int_equal(o.shade, EM_SHADE_PATH);
-	assert_int_equal(o.bounces, 8);
+	assert_int_equal(o.max_bounces, 64);
+	assert_int_equal(o.rr_depth, 8);
 	assert_true(o.seed == 1);
 	assert_int_equal(o.spp, 0);
 	assert_false(o.origin_set);
@@ -36,7 +37,7 @@ static void bake_opts_check__ranges__the_rule_in_the_diag(void **state)
 	struct em_diag d;
 	em_bake_opts_init(&o);
 	o.spp = 64;
-	o.bounces = 1;
+	o.max_bounces = 1;
 	assert_int_equal(em_bake_opts_check(&o, NULL), EM_OK);
 	o.spp = 65;
 	em_diag_init(&d);
@@ -46,12 +47,15 @@ static void bake_opts_check__ranges__the_rule_in_the_diag(void **state)
 	o.spp = -1;
 	assert_int_equal(em_bake_opts_check(&o, NULL), EM_ERR_RANGE);
 	o.spp = 0;
-	o.bounces = 0;
+	o.max_bounces = 0;
 	assert_int_equal(em_bake_opts_check(&o, &d), EM_ERR_RANGE);
-	assert_string_equal(d.error.text, "bounces 0 out of range 1..64");
-	o.bounces = 65;
+	assert_string_equal(d.error.text, "max-bounces 0 out of range 1..1024");
+	o.max_bounces = 1025;
 	assert_int_equal(em_bake_opts_check(&o, NULL), EM_ERR_RANGE);
-	o.bounces = 8;
+	o.max_bounces = 64;
+	o.rr_depth = -1;
+	assert_int_equal(em_bake_opts_check(&o, &d), EM_ERR_RANGE);
+	o.rr_depth = 8;
 	o.shade = (enum em_shade)4;
 	assert_int_equal(em_bake_opts_check(&o, &d), EM_ERR_INVALID);
 	assert_string_equal(em_shade_name(EM_SHADE_DISTANCE), "distance");
@@ -146,11 +150,11 @@ static void bake_create__bad_options__refused_with_the_rule(void **state)
 	load(&s, 0, "");
 	struct em_bake_opts o;
 	em_bake_opts_init(&o);
-	o.bounces = 0;
+	o.max_bounces = 0;
 	struct em_bake *b = (struct em_bake *)&o;
 	assert_int_equal(em_bake_create(&b, &s.mesh, &o, &s.d), EM_ERR_RANGE);
 	assert_null(b);
-	assert_string_equal(s.d.error.text, "bounces 0 out of range 1..64");
+	assert_string_equal(s.d.error.text, "max-bounces 0 out of range 1..1024");
 	unload(&s);
 }
 

@@ -20,11 +20,14 @@ enum em_err em_shade_parse(const char *name, enum em_shade *out);
 /* The name of s, as em_shade_parse reads it ("?" for none). */
 const char *em_shade_name(enum em_shade s);
 
-/* Ranges of the options (em_bake_opts_check; the CLI's --spp, --bounces). */
+/* Ranges of the options (em_bake_opts_check; the CLI's --spp,
+ * --max-bounces, --rr-depth). */
 #define EM_BAKE_SPP_MIN 1
 #define EM_BAKE_SPP_MAX 64
 #define EM_BAKE_BOUNCES_MIN 1
-#define EM_BAKE_BOUNCES_MAX 64
+#define EM_BAKE_BOUNCES_MAX 1024
+#define EM_BAKE_RR_DEPTH_MIN 0
+#define EM_BAKE_RR_DEPTH_MAX 1024
 
 struct em_bake_opts {
 	enum em_shade shade;             /* EM_SHADE_PATH */
@@ -34,7 +37,10 @@ struct em_bake_opts {
 					  * ceil(sqrt(spp))^2 cells; 0: the
 					  * shade's default, 16 for path, 4
 					  * otherwise */
-	int bounces;                     /* Russian roulette starts after these: 8 */
+	int max_bounces;                 /* a path ends after this many surface
+					  * interactions: 64 */
+	int rr_depth;                    /* Russian roulette from this bounce on:
+					  * 8 (0: from the first) */
 	uint64_t seed;                   /* 1 */
 	float background[3];             /* radiance of escaping rays (black) ... */
 	const struct em_sampler *bg_map; /* ... or this map's (bilinear); not owned */
@@ -71,6 +77,16 @@ void em_bake_source(const struct em_bake *b, struct em_source *src);
  * which would mean unjittered) and a bilinear filter (a scene has no
  * texels to filter). The caller may set scale, m and the rest after. */
 void em_bake_resample_opts(const struct em_bake *b, struct em_resample_opts *ro);
+
+/* Radiance arriving at org from unit direction dir, path-traced (the
+ * bake's shading must be path) through b's scene, its background and
+ * lights, with sample `index` of the sequence keyed by key (qmc.h; from
+ * dimension EM_BAKE_QMC_DIM on: the dimensions below are the caller's,
+ * for its own footprint). For renderers that trace from points other
+ * than the probe. Adds to the ray counters only. */
+#define EM_BAKE_QMC_DIM 2
+void em_bake_trace(const struct em_bake *b, struct em_vec3 org, struct em_vec3 dir,
+		   uint64_t key, uint32_t index, double L[3]);
 
 /* The probe point (origin_set or the centre of the mesh's bounds). */
 struct em_vec3 em_bake_origin(const struct em_bake *b);

@@ -13,7 +13,7 @@
 #include "envmap/bake.h"
 #include "envmap/clock.h"
 
-enum { OPT_ORIGIN = 1, OPT_SPP, OPT_SEED, OPT_SHADE, OPT_BOUNCES, OPT_BG,
+enum { OPT_ORIGIN = 1, OPT_SPP, OPT_SEED, OPT_SHADE, OPT_BOUNCES, OPT_RR_DEPTH, OPT_BG,
        OPT_BG_FROM, OPT_PROGRESS };
 
 static int run_bake(int argc, char **argv);
@@ -28,7 +28,10 @@ static const struct cli_opt bake_opts[] = {
 	  "path, 4 otherwise; rounded up to a square)", OPT_SPP, NULL },
 	{ "seed", 0, "N", "random seed (default 1); same bits with any threads",
 	  OPT_SEED, NULL },
-	{ "bounces", 0, "N", "Russian roulette after N bounces (default 8)", OPT_BOUNCES, NULL },
+	{ "max-bounces", 0, "N", "a path ends after N bounces (default 64)", OPT_BOUNCES, NULL },
+	{ "bounces", 0, "N", "the same as --max-bounces", OPT_BOUNCES, NULL },
+	{ "rr-depth", 0, "N", "Russian roulette from bounce N on (default 8)", OPT_RR_DEPTH,
+	  NULL },
 	{ "background", 0, "R,G,B|MAP", "radiance of rays that escape (default 0,0,0),\n"
 	  "or an environment map of any layout", OPT_BG, NULL },
 	{ "background-from", 0, "LAYOUT", "the background map's layout", OPT_BG_FROM, NULL },
@@ -109,9 +112,16 @@ static int on_option(void *ctx, const struct cli_arg *a)
 	case OPT_BOUNCES:
 		if (cli_parse_long(arg, &v) != EM_OK || v < EM_BAKE_BOUNCES_MIN ||
 		    v > EM_BAKE_BOUNCES_MAX)
-			return cli_usage_error("bake", "'%s': bounces must be %d..%d", arg,
+			return cli_usage_error("bake", "'%s': max-bounces must be %d..%d", arg,
 					       EM_BAKE_BOUNCES_MIN, EM_BAKE_BOUNCES_MAX);
-		b->bo.bounces = (int)v;
+		b->bo.max_bounces = (int)v;
+		return EM_EXIT_OK;
+	case OPT_RR_DEPTH:
+		if (cli_parse_long(arg, &v) != EM_OK || v < EM_BAKE_RR_DEPTH_MIN ||
+		    v > EM_BAKE_RR_DEPTH_MAX)
+			return cli_usage_error("bake", "'%s': rr-depth must be %d..%d", arg,
+					       EM_BAKE_RR_DEPTH_MIN, EM_BAKE_RR_DEPTH_MAX);
+		b->bo.rr_depth = (int)v;
 		return EM_EXIT_OK;
 	case OPT_BG: b->bg = arg; return EM_EXIT_OK;
 	case OPT_BG_FROM: b->bg_from = arg; return EM_EXIT_OK;

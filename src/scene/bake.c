@@ -36,7 +36,8 @@ void em_bake_opts_init(struct em_bake_opts *o)
 {
 	memset(o, 0, sizeof *o);
 	o->shade = EM_SHADE_PATH;
-	o->bounces = 8;
+	o->max_bounces = 64;
+	o->rr_depth = 8;
 	o->seed = 1;
 }
 
@@ -48,10 +49,14 @@ enum em_err em_bake_opts_check(const struct em_bake_opts *o, struct em_diag *d)
 	if (o->spp != 0 && (o->spp < EM_BAKE_SPP_MIN || o->spp > EM_BAKE_SPP_MAX))
 		return em_diag_fail(d, EM_ERR_RANGE, NULL, 0, "spp %d out of range %d..%d",
 				    o->spp, EM_BAKE_SPP_MIN, EM_BAKE_SPP_MAX);
-	if (o->bounces < EM_BAKE_BOUNCES_MIN || o->bounces > EM_BAKE_BOUNCES_MAX)
+	if (o->max_bounces < EM_BAKE_BOUNCES_MIN || o->max_bounces > EM_BAKE_BOUNCES_MAX)
 		return em_diag_fail(d, EM_ERR_RANGE, NULL, 0,
-				    "bounces %d out of range %d..%d", o->bounces,
+				    "max-bounces %d out of range %d..%d", o->max_bounces,
 				    EM_BAKE_BOUNCES_MIN, EM_BAKE_BOUNCES_MAX);
+	if (o->rr_depth < EM_BAKE_RR_DEPTH_MIN || o->rr_depth > EM_BAKE_RR_DEPTH_MAX)
+		return em_diag_fail(d, EM_ERR_RANGE, NULL, 0,
+				    "rr-depth %d out of range %d..%d", o->rr_depth,
+				    EM_BAKE_RR_DEPTH_MIN, EM_BAKE_RR_DEPTH_MAX);
 	return EM_OK;
 }
 
@@ -111,7 +116,11 @@ static void shade_batch(const struct em_bake *b, int n, const struct em_vec3 *di
 		float *o = rgba + 4 * i;
 		o[3] = 1.0f;
 		if (b->o.shade == EM_SHADE_PATH) {
-			em_shade_path(b, &rays[i], &hits[i], L, &count);
+			uint32_t bits[3];
+			memcpy(bits, rays[i].dir, sizeof bits);
+			uint64_t key = ((uint64_t)bits[0] << 32 | bits[1]) ^
+				       (uint64_t)bits[2] * 0x9e3779b97f4a7c15u;
+			em_shade_path(b, &rays[i], &hits[i], key, 0, L, &count);
 		} else if (isinf(hits[i].t)) {
 			if (b->o.shade == EM_SHADE_ALBEDO)
 				em_shade_background(b, dirs[i], L);
@@ -148,6 +157,21 @@ void em_bake_source(const struct em_bake *b, struct em_source *src)
 {
 	src->radiance = bake_radiance;
 	src->ctx = b;
+}
+
+void em_bake_trace(const struct em_bake *b, struct em_vec3 org, struct em_vec3 dir,
+		   uint64_t key, uint32_t index, double L[3])
+{
+	struct em_ray r;
+	struct em_hit h;
+	em_vec3_to_float(org, r.org);
+	em_vec3_to_float(dir, r.dir);
+	r.tnear = 0.0f;
+	r.tfar = INFINITY;
+	em_scene_intersect(b->scene, 1, &r, &h, false);
+	uint64_t count = 1;
+	em_shade_path(b, &r, &h, key, index, L, &count);
+	atomic_fetch_add_explicit(&b->count->rays, count, memory_order_relaxed);
 }
 
 void em_bake_resample_opts(const struct em_bake *b, struct em_resample_opts *ro)

@@ -61,8 +61,11 @@ void em_shade_surface(const struct em_bake *b, struct em_vec3 org,
 		      struct em_vec3 dir, const struct em_hit *h, struct surf *s);
 void em_shade_background(const struct em_bake *b, struct em_vec3 dir,
 			 double out[3]);
-/* Path-traced radiance along a primary ray whose first hit is known. */
+/* Path-traced radiance along a primary ray whose first hit is known,
+ * with sample index of the sequence keyed by key (bake.h's
+ * em_bake_trace). */
 void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
-		   const struct em_hit *first, double L[3], uint64_t *rays);
+		   const struct em_hit *first, uint64_t key, uint32_t index,
+		   double L[3], uint64_t *rays);
 
 #endif

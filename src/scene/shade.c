@@ -2,13 +2,11 @@
  * textures), the background, and path-traced radiance: Lambertian
  * diffuse, emission, perfect mirrors (illum 3 and 5), next-event
  * estimation on the emissive triangles (area-weighted) combined with BSDF
- * sampling by the power heuristic, Russian roulette after `bounces`. */
+ * sampling by the power heuristic, Russian roulette from `rr_depth`, at most `max_bounces`. */
 #include <math.h>
 #include <string.h>
 
 #include "bake_impl.h"
-
-#define MAX_DEPTH 256 /* a safety net far beyond Russian roulette */
 
 /* ---- random numbers: a counter hash per sample, so results do not
  * depend on which thread takes which tile ---- */
@@ -30,11 +28,9 @@ static double rnd(struct rng *r)
 	return (double)(mix(r->s) >> 11) * 0x1p-53;
 }
 
-static struct rng rng_for(uint64_t seed, const float d[3])
+static struct rng rng_for(uint64_t seed, uint64_t key, uint32_t index)
 {
-	uint32_t b[3];
-	memcpy(b, d, sizeof b);
-	struct rng r = { mix(seed ^ mix(((uint64_t)b[0] << 32 | b[1]) ^ mix(b[2]))) };
+	struct rng r = { mix(seed ^ mix(key ^ mix(index))) };
 	return r;
 }
 
@@ -235,9 +231,10 @@ static struct em_vec3 cosine_dir(struct em_vec3 n, struct rng *r)
 }
 
 void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
-		   const struct em_hit *first, double L[3], uint64_t *rays)
+		   const struct em_hit *first, uint64_t key, uint32_t index,
+		   double L[3], uint64_t *rays)
 {
-	struct rng r = rng_for(b->o.seed, primary->dir);
+	struct rng r = rng_for(b->o.seed, key, index);
 	double beta[3] = { 1, 1, 1 }, pdf_bsdf = 0;
 	bool specular = true;
 	struct em_hit h = *first;
@@ -245,7 +242,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 	struct em_vec3 dir = em_vec3_from_float(primary->dir);
 	em_vec3_unit(&dir);
 	L[0] = L[1] = L[2] = 0;
-	for (int depth = 0; depth < MAX_DEPTH; depth++) {
+	for (int depth = 0; depth <= b->o.max_bounces; depth++) {
 		if (isinf(h.t)) {
 			double bg[3];
 			em_shade_background(b, dir, bg);
@@ -285,7 +282,9 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 				beta[k] *= s.kd[k];
 			specular = false;
 		}
-		if (depth + 1 >= b->o.bounces) {
+		if (depth + 1 > b->o.max_bounces)
+			return;
+		if (depth + 1 >= b->o.rr_depth) {
 			double q = fmin(0.95, max3(beta));
 			if (!(q > 0) || rnd(&r) >= q)
 				return;

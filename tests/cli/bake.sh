@@ -209,7 +209,7 @@ result cross-vs-sphere-moved-is-worse "$why"
 
 # ==== 3. path: the furnace test ====
 # A closed box, Kd = a and Ke = e everywhere: the radiance is e / (1 - a)
-# in every direction. --bounces 2 makes Russian roulette do most of the
+# in every direction. --rr-depth 2 makes Russian roulette do most of the
 # work. Baked into a latlong (every texel covered) of 32x16 at 64 spp.
 # Measured over seeds 1..11: a = 0.5: mean_radiance 1.9892..2.0029, texels
 # 1.66..2.48; a = 0.8: 4.944..5.039, texels 3.49..7.02. Bounds: the mean
@@ -218,7 +218,7 @@ result cross-vs-sphere-moved-is-worse "$why"
 furnace() { # NAME A E WANT MEAN_REL LO HI
 	setup=
 	box "$T/$1.obj" "$2" "$3"
-	must bake "$T/$1.obj" --to latlong --size 16 --spp 64 --bounces 2 $F -o "$T/$1.exr"
+	must bake "$T/$1.obj" --to latlong --size 16 --spp 64 --rr-depth 2 $F -o "$T/$1.exr"
 	run info --json "$T/$1.exr"
 	m=$(jarr mean_radiance "$T/out")
 	lo=$(jobj r min "$T/out")
@@ -234,15 +234,15 @@ furnace() { # NAME A E WANT MEAN_REL LO HI
 }
 furnace furnace-05 0.5 1 2 0.02 0.7 1.35
 furnace furnace-08 0.8 1 5 0.03 0.6 1.6
-# The same box at the default --bounces 8: as good
+# The same box at the default --rr-depth 8: as good
 setup=
 must bake "$T/furnace-05.obj" --to latlong --size 16 --spp 16 $F -o "$T/furnace-b8.exr"
 run info --json "$T/furnace-b8.exr"
 m=$(jarr mean_radiance "$T/out")
-note "furnace a=0.5 e=1, 16 spp, --bounces 8: mean_radiance $m"
+note "furnace a=0.5 e=1, 16 spp, --rr-depth 8: mean_radiance $m"
 why=$setup
 near_rgb "$m" "2 2 2" 0.02 || why="$why; mean_radiance ${m:-?}, want 2 within 0.02"
-result furnace-05-bounces-8 "$why"
+result furnace-05-rr-depth-8 "$why"
 
 # ==== 4. path: direct light with an analytic answer ====
 # A floor (Kd 0.5, facing up) at y = 0, a 0.2 x 0.2 light (Ke 100, Kd 0,
