@@ -55,7 +55,7 @@ EXR_CFLAGS = $(shell pkg-config --cflags OpenEXR)
 LIBS = $(shell pkg-config --libs OpenEXR libpng stb) -lembree3 -fopenmp -lm
 
 CORE_SRC := $(wildcard src/core/*.c)
-ADAPTER_C := $(wildcard src/io/*.c src/scene/*.c)
+ADAPTER_C := $(wildcard src/io/*.c src/scene/*.c src/render/*.c)
 ADAPTER_CXX := $(wildcard src/io/*.cpp)
 CLI_SRC := $(filter-out src/cli/main.c,$(wildcard src/cli/*.c))
 TEST_SRC := $(wildcard tests/test_*.c)
