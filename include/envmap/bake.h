@@ -78,15 +78,16 @@ void em_bake_source(const struct em_bake *b, struct em_source *src);
  * texels to filter). The caller may set scale, m and the rest after. */
 void em_bake_resample_opts(const struct em_bake *b, struct em_resample_opts *ro);
 
-/* Radiance arriving at org from unit direction dir, path-traced (the
- * bake's shading must be path) through b's scene, its background and
- * lights, with sample `index` of the sequence keyed by key (qmc.h; from
- * dimension EM_BAKE_QMC_DIM on: the dimensions below are the caller's,
- * for its own footprint). For renderers that trace from points other
- * than the probe. Adds to the ray counters only. */
+/* Radiance arriving at org from unit direction dir, path-traced (as the
+ * bake's path shading, whatever o.shade is) through b's scene, its
+ * background and lights, with sample `index` of the sequence keyed by key
+ * (qmc.h), drawing dimensions dim0 and up (those below are the caller's:
+ * its own footprint, its own BSDF sample). For renderers that trace from
+ * points other than the probe. Adds to the ray counters only. The bake's
+ * own texels use dim0 = EM_BAKE_QMC_DIM (0 and 1: the footprint). */
 #define EM_BAKE_QMC_DIM 2
 void em_bake_trace(const struct em_bake *b, struct em_vec3 org, struct em_vec3 dir,
-		   uint64_t key, uint32_t index, double L[3]);
+		   uint64_t key, uint32_t index, uint32_t dim0, double L[3]);
 
 /* The probe point (origin_set or the centre of the mesh's bounds). */
 struct em_vec3 em_bake_origin(const struct em_bake *b);

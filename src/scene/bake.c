@@ -120,7 +120,7 @@ static void shade_batch(const struct em_bake *b, int n, const struct em_vec3 *di
 			memcpy(bits, rays[i].dir, sizeof bits);
 			uint64_t key = ((uint64_t)bits[0] << 32 | bits[1]) ^
 				       (uint64_t)bits[2] * 0x9e3779b97f4a7c15u;
-			em_shade_path(b, &rays[i], &hits[i], key, 0, L, &count);
+			em_shade_path(b, &rays[i], &hits[i], key, 0, EM_BAKE_QMC_DIM, L, &count);
 		} else if (isinf(hits[i].t)) {
 			if (b->o.shade == EM_SHADE_ALBEDO)
 				em_shade_background(b, dirs[i], L);
@@ -160,7 +160,7 @@ void em_bake_source(const struct em_bake *b, struct em_source *src)
 }
 
 void em_bake_trace(const struct em_bake *b, struct em_vec3 org, struct em_vec3 dir,
-		   uint64_t key, uint32_t index, double L[3])
+		   uint64_t key, uint32_t index, uint32_t dim0, double L[3])
 {
 	struct em_ray r;
 	struct em_hit h;
@@ -170,7 +170,7 @@ void em_bake_trace(const struct em_bake *b, struct em_vec3 org, struct em_vec3 d
 	r.tfar = INFINITY;
 	em_scene_intersect(b->scene, 1, &r, &h, false);
 	uint64_t count = 1;
-	em_shade_path(b, &r, &h, key, index, L, &count);
+	em_shade_path(b, &r, &h, key, index, dim0, L, &count);
 	atomic_fetch_add_explicit(&b->count->rays, count, memory_order_relaxed);
 }
 

@@ -232,9 +232,9 @@ static struct em_vec3 cosine_dir(struct em_vec3 n, struct rng *r)
 
 void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 		   const struct em_hit *first, uint64_t key, uint32_t index,
-		   double L[3], uint64_t *rays)
+		   uint32_t dim0, double L[3], uint64_t *rays)
 {
-	struct rng r = rng_for(b->o.seed, key, index);
+	struct rng r = rng_for(b->o.seed, key ^ dim0, index);
 	double beta[3] = { 1, 1, 1 }, pdf_bsdf = 0;
 	bool specular = true;
 	struct em_hit h = *first;
