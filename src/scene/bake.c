@@ -197,6 +197,28 @@ static bool emissive(const struct em_bake *b, uint32_t t)
 	       (mi >= 0 && b->ke_tex[mi]);
 }
 
+/* Material i's emitted radiance, the mean of its channels (a map_Ke by
+ * its mean texel): a light's power per unit area. */
+static double emission(const struct em_bake *b, size_t i)
+{
+	const struct em_material *mat = &b->m->mats[i];
+	const struct tex *t = b->ke_tex[i];
+	double e = 0;
+	size_t n = t ? (size_t)t->img.width * (size_t)t->img.height : 0;
+	for (int k = 0; k < 3; k++) {
+		double texel = 0;
+		for (size_t j = 0; j < n; j++)
+			texel += (double)t->img.px[4 * j + k];
+		e += t ? bake_ke_factor(mat, k) * texel / (double)n : (double)mat->ke[k];
+	}
+	return e / 3;
+}
+
+/* The light list, in triangle order, and its cumulative power (area times
+ * emission): the sampler picks a light by power, so a small bright lamp
+ * gets the samples a big dim panel would take by area; equal emitters are
+ * picked by area. Lights of no power are left out (BSDF sampling alone
+ * finds them). */
 static enum em_err find_lights(struct em_bake *b)
 {
 	const struct em_mesh *m = b->m;
@@ -207,20 +229,27 @@ static enum em_err find_lights(struct em_bake *b)
 		return EM_OK;
 	b->lights = malloc(n * sizeof *b->lights);
 	b->light_cdf = malloc(n * sizeof *b->light_cdf);
-	if (!b->lights || !b->light_cdf)
+	double *e = calloc(m->nmats ? m->nmats : 1, sizeof *e); /* per material */
+	if (!b->lights || !b->light_cdf || !e) {
+		free(e);
 		return EM_ERR_NOMEM;
+	}
+	for (size_t i = 0; i < m->nmats; i++)
+		e[i] = emission(b, i);
 	double acc = 0;
 	for (size_t t = 0; t < m->ntris; t++) {
-		if (!emissive(b, (uint32_t)t))
-			continue;
-		double area = 0.5 * em_vec3_len(bake_tri_cross(m, (uint32_t)t));
-		if (!(area > 0))
-			continue; /* degenerate: cannot be hit or sampled */
-		acc += area;
+		int32_t mi = m->tri_mat[t];
+		if (mi < 0 || !emissive(b, (uint32_t)t))
+			continue; /* the default material emits nothing */
+		double power = 0.5 * em_vec3_len(bake_tri_cross(m, (uint32_t)t)) * e[mi];
+		if (!(power > 0) || !isfinite(power))
+			continue; /* degenerate or dark: cannot be hit or sampled */
+		acc += power;
 		b->lights[b->nlights] = (uint32_t)t;
 		b->light_cdf[b->nlights++] = acc;
 	}
-	b->light_area = acc;
+	free(e);
+	b->light_power = acc;
 	return EM_OK;
 }
 

@@ -26,10 +26,11 @@ struct em_bake {
 	const struct em_mesh *m;
 	struct em_scene *scene;
 	struct tex **kd_tex, **ke_tex; /* per material, NULL when none */
-	uint32_t *lights;              /* emissive triangles */
-	double *light_cdf;             /* cumulative area, ends at light_area */
+	uint32_t *lights;              /* emissive triangles, ascending */
+	double *light_cdf;             /* cumulative power (light.c picks by
+					* it), ends at light_power */
 	size_t nlights;
-	double light_area, eps;
+	double light_power, eps;
 	struct bake_counters *count;
 };
 
@@ -54,6 +55,14 @@ static inline struct em_vec3 bake_tri_cross(const struct em_mesh *m, uint32_t t)
 	struct em_vec3 p0 = bake_vertex(m, ix[0]);
 	return em_vec3_cross(em_vec3_sub(bake_vertex(m, ix[1]), p0),
 			     em_vec3_sub(bake_vertex(m, ix[2]), p0));
+}
+
+/* Channel k of the factor a map_Ke texture is multiplied by: the
+ * material's Ke, or 1 when that is black (the map alone). */
+static inline double bake_ke_factor(const struct em_material *mat, int k)
+{
+	bool black = mat->ke[0] == 0 && mat->ke[1] == 0 && mat->ke[2] == 0;
+	return black ? 1.0 : (double)mat->ke[k];
 }
 
 /* shade.c */

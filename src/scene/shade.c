@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "bake_impl.h"
+#include "light.h"
 
 /* ---- random numbers: a counter hash per sample, so results do not
  * depend on which thread takes which tile ---- */
@@ -89,10 +90,9 @@ static void material_at(const struct em_bake *b, uint32_t t, double u, double v,
 			s->kd[k] *= c[k];
 	}
 	if (mi >= 0 && have_uv && b->ke_tex[mi]) {
-		bool zero = s->ke[0] == 0 && s->ke[1] == 0 && s->ke[2] == 0;
 		tex_sample(b->ke_tex[mi], uv[0], uv[1], c);
 		for (int k = 0; k < 3; k++)
-			s->ke[k] = (zero ? 1.0 : s->ke[k]) * c[k];
+			s->ke[k] = bake_ke_factor(mat, k) * c[k];
 	}
 	s->mirror = mat->illum == 3 || mat->illum == 5;
 	s->emits = s->ke[0] > 0 || s->ke[1] > 0 || s->ke[2] > 0;
@@ -144,64 +144,29 @@ void em_shade_background(const struct em_bake *b, struct em_vec3 dir, double out
 
 /* ---- path tracing ---- */
 
-static void set_ray(struct em_ray *r, struct em_vec3 p, struct em_vec3 n,
-		    struct em_vec3 d, double eps)
-{
-	em_vec3_to_float(em_vec3_add(p, em_vec3_scale(n, eps)), r->org);
-	em_vec3_to_float(d, r->dir);
-	r->tnear = 0.0f;
-	r->tfar = INFINITY;
-}
-
 static double max3(const double a[3])
 {
 	return fmax(a[0], fmax(a[1], a[2]));
 }
 
-/* Picks an emissive triangle by area and a uniform point on it. */
-static uint32_t sample_light(const struct em_bake *b, struct rng *r,
-			     struct em_vec3 *q, double uv[2])
+/* Next-event estimation from a diffuse point whose rays leave from o:
+ * one light sample, weighted against BSDF sampling by the power
+ * heuristic. */
+static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3 o,
+		   struct rng *r, const double beta[3], double L[3], uint64_t *rays)
 {
-	double x = rnd(r) * b->light_area;
-	size_t lo = 0, hi = b->nlights - 1;
-	while (lo < hi) {
-		size_t mid = (lo + hi) / 2;
-		if (b->light_cdf[mid] < x)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	uint32_t t = b->lights[lo];
-	double s = sqrt(rnd(r)), a = rnd(r);
-	uv[0] = s * (1 - a); /* barycentric u, v for p1, p2 */
-	uv[1] = s * a;
-	const uint32_t *ix = b->m->tri + 3 * (size_t)t;
-	*q = em_vec3_add(em_vec3_add(em_vec3_scale(bake_vertex(b->m, ix[0]), 1 - uv[0] - uv[1]),
-				     em_vec3_scale(bake_vertex(b->m, ix[1]), uv[0])),
-			 em_vec3_scale(bake_vertex(b->m, ix[2]), uv[1]));
-	return t;
-}
-
-/* Next-event estimation from a diffuse point: one light sample, weighted
- * against BSDF sampling by the power heuristic. */
-static void direct(const struct em_bake *b, const struct surf *s, struct rng *r,
-		   const double beta[3], double L[3], uint64_t *rays)
-{
-	struct em_vec3 q;
-	double luv[2];
-	uint32_t t = sample_light(b, r, &q, luv);
-	/* from the offset origin the shadow ray starts at, so that it stops
-	 * short of the light by an absolute margin, whatever the distance */
-	struct em_vec3 o = em_vec3_add(s->p, em_vec3_scale(s->ng, b->eps));
-	struct em_vec3 wi = em_vec3_sub(q, o);
-	double d2 = em_vec3_dot(wi, wi), dist = sqrt(d2);
+	struct em_light_sample ls;
+	double u_pick = rnd(r), u[2] = { rnd(r), rnd(r) };
+	if (!em_light_sample(b, o, u_pick, u, &ls))
+		return;
+	/* from the offset origin, so that the shadow ray stops short of the
+	 * light by an absolute margin, whatever the distance */
+	struct em_vec3 wi = em_vec3_sub(ls.q, o);
+	double dist = em_vec3_len(wi);
 	if (!(dist > 2 * b->eps) || !em_vec3_unit(&wi))
 		return;
 	double cx = em_vec3_dot(s->n, wi);
-	struct em_vec3 lng = bake_tri_cross(b->m, t);
-	em_vec3_unit(&lng);
-	double cl = fabs(em_vec3_dot(lng, wi));
-	if (cx <= 0 || cl <= 0)
+	if (cx <= 0 || em_vec3_dot(s->ng, wi) <= 0)
 		return;
 	struct em_ray sh;
 	em_vec3_to_float(o, sh.org);
@@ -211,12 +176,12 @@ static void direct(const struct em_bake *b, const struct surf *s, struct rng *r,
 	(*rays)++;
 	if (em_scene_occluded(b->scene, &sh))
 		return;
-	struct surf ls;
-	material_at(b, t, luv[0], luv[1], &ls);
-	double pl = d2 / (cl * b->light_area), pb = cx / EM_PI;
+	struct surf e;
+	material_at(b, ls.tri, ls.bary[0], ls.bary[1], &e);
+	double pl = ls.pdf, pb = cx / EM_PI;
 	double w = pl * pl / (pl * pl + pb * pb);
 	for (int k = 0; k < 3; k++)
-		L[k] += beta[k] * s->kd[k] / EM_PI * ls.ke[k] * cx / pl * w;
+		L[k] += beta[k] * s->kd[k] / EM_PI * e.ke[k] * cx / pl * w;
 }
 
 static struct em_vec3 cosine_dir(struct em_vec3 n, struct rng *r)
@@ -254,16 +219,19 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 		em_shade_surface(b, org, dir, &h, &s);
 		if (s.emits) {
 			double w = 1;
-			if (!specular && b->nlights) {
+			if (!specular) {
 				/* this emitter could also have been a light sample */
-				double cl = fabs(em_vec3_dot(s.ng, dir)), d2 = (double)h.t * (double)h.t;
-				double pl = cl > 0 ? d2 / (cl * b->light_area) : 0;
+				double pl = em_light_pdf(b, org, h.tri, s.p);
 				w = pdf_bsdf * pdf_bsdf / (pdf_bsdf * pdf_bsdf + pl * pl);
 			}
 			for (int k = 0; k < 3; k++)
 				L[k] += beta[k] * s.ke[k] * w;
 		}
-		struct em_vec3 nd;
+		/* where the rays from here leave: off the surface, as the ray
+		 * fields round it (the emitter-hit pdf is taken from here too) */
+		float of[3];
+		em_vec3_to_float(em_vec3_add(s.p, em_vec3_scale(s.ng, b->eps)), of);
+		struct em_vec3 o = em_vec3_from_float(of), nd;
 		if (s.mirror) {
 			nd = em_vec3_sub(dir, em_vec3_scale(s.n, 2 * em_vec3_dot(s.n, dir)));
 			for (int k = 0; k < 3; k++)
@@ -273,7 +241,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			if (max3(s.kd) <= 0)
 				return;
 			if (b->nlights)
-				direct(b, &s, &r, beta, L, rays);
+				direct(b, &s, o, &r, beta, L, rays);
 			nd = cosine_dir(s.n, &r);
 			pdf_bsdf = fmax(em_vec3_dot(s.n, nd), 0.0) / EM_PI;
 			if (em_vec3_dot(s.ng, nd) <= 0)
@@ -292,8 +260,11 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 				beta[k] /= q;
 		}
 		struct em_ray next;
-		set_ray(&next, s.p, s.ng, nd, b->eps);
-		org = em_vec3_from_float(next.org);
+		em_vec3_to_float(o, next.org);
+		em_vec3_to_float(nd, next.dir);
+		next.tnear = 0.0f;
+		next.tfar = INFINITY;
+		org = o;
 		dir = nd;
 		(*rays)++;
 		em_scene_intersect(b->scene, 1, &next, &h, false);

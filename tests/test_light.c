@@ -1,0 +1,228 @@
+/* test_light.c: the light sampler (src/scene/light.h): its pdf integrates
+ * to 1 over the triangle (a midpoint quadrature of the solid angle),
+ * samples lie on the triangle with the pdf the hit path computes, the
+ * irradiance it estimates next to and away from a triangle is Lambert's
+ * polygon form factor, and a bake's lights are picked by power. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "test_util.h"
+
+#include "../src/scene/light.h"
+#include "envmap/bake.h"
+#include "envmap/obj.h"
+#include "envmap/qmc.h"
+
+/* A 1 x 1 right triangle in the plane z = 0 (any winding: emission is
+ * two-sided). */
+static const struct em_vec3 tri[3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 } };
+
+/* Where the sampler is tested: next to the triangle (by direction), over
+ * a vertex and almost in its plane beside it (by direction), farther
+ * than its longest edge, below and off to a side (by area), and nearly
+ * surrounded (by area: above EM_LIGHT_SPHERICAL_MAX). */
+static const struct em_vec3 points[] = {
+	{ 0.3, 0.3, 0.05 }, { 0, 0, 0.3 }, { 1.2, 0.5, 0.02 }, { 0.2, 0.4, -2 }, { 2, 2, 1.5 },
+	{ 0.3, 0.3, 0.001 },
+};
+enum { NPOINTS = sizeof points / sizeof *points };
+/* The last is left out of the irradiance test: by area, 1 mm from the
+ * plane, the estimate is unbiased but needs far more than 4096 samples. */
+enum { NLAMBERT = NPOINTS - 1 };
+
+static struct em_vec3 bary_point(const struct em_vec3 v[3], double b1, double b2)
+{
+	return em_vec3(v[0].x * (1 - b1 - b2) + v[1].x * b1 + v[2].x * b2,
+		       v[0].y * (1 - b1 - b2) + v[1].y * b1 + v[2].y * b2,
+		       v[0].z * (1 - b1 - b2) + v[1].z * b1 + v[2].z * b2);
+}
+
+/* The integral over the triangle of pdf(q) |cos| / d^2 dA (the pdf carried
+ * from solid angle to area): the midpoint rule on n^2 sub-triangles. */
+static double pdf_integral(struct em_vec3 p, const struct em_vec3 v[3], int n)
+{
+	struct em_vec3 nrm = em_vec3_cross(em_vec3_sub(v[1], v[0]), em_vec3_sub(v[2], v[0]));
+	double area = 0.5 * em_vec3_len(nrm), sum = 0;
+	em_vec3_unit(&nrm);
+	for (int i = 0; i < n; i++)
+		for (int j = 0; i + j < n; j++)
+			for (int up = 0; up < 2 && i + j + up < n; up++) {
+				/* the upright sub-triangle's centroid, or the inverted one's */
+				double b1 = (i + (up ? 2.0 : 1.0) / 3) / n;
+				double b2 = (j + (up ? 2.0 : 1.0) / 3) / n;
+				struct em_vec3 q = bary_point(v, b1, b2), d = em_vec3_sub(q, p);
+				double d2 = em_vec3_dot(d, d);
+				double cosl = fabs(em_vec3_dot(nrm, d)) / sqrt(d2);
+				sum += em_light_tri_pdf(p, v, q) * cosl / d2;
+			}
+	return sum * area / ((double)n * n);
+}
+
+static void light_tri_pdf__midpoint_quadrature_over_the_triangle__integrates_to_one(void **state)
+{
+	(void)state;
+	for (int k = 0; k < NPOINTS; k++) {
+		double s = pdf_integral(points[k], tri, 1000);
+		if (!(fabs(s - 1) < 1e-3))
+			fail_msg("point %d: the pdf integrates to %.6f", k, s);
+	}
+}
+
+/* The integral is the solid angle times the pdf: a triangle sampled by
+ * direction has the pdf 1 / (its solid angle), an independent check of
+ * the solid-angle formula (a cube face from the cube's centre: 4 pi / 6,
+ * two triangles of 2 pi / 6 each by symmetry). */
+static void light_tri_pdf__cube_face_half__one_over_pi_over_3(void **state)
+{
+	(void)state;
+	const struct em_vec3 half[3] = { { -1, -1, 1 }, { 1, -1, 1 }, { 1, 1, 1 } };
+	struct em_vec3 o = em_vec3(0, 0, 0);
+	/* the face is 1 from the centre and its edges 2 long: by direction */
+	assert_near(em_light_tri_pdf(o, half, em_vec3(0.5, 0, 1)), 3 / EM_PI, 1e-12);
+}
+
+static void light_tri_sample__points__on_the_triangle_with_the_hit_pdf(void **state)
+{
+	(void)state;
+	for (int k = 0; k < NPOINTS; k++)
+		for (uint32_t i = 0; i < 1024; i++) {
+			double u[2], bary[2], pdf;
+			em_qmc_2d((uint64_t)k, i, 0, u);
+			assert_true(em_light_tri_sample(points[k], tri, u, bary, &pdf));
+			assert_true(bary[0] >= 0 && bary[1] >= 0 && bary[0] + bary[1] <= 1 + 1e-12);
+			struct em_vec3 q = bary_point(tri, bary[0], bary[1]);
+			double want = em_light_tri_pdf(points[k], tri, q);
+			if (!(fabs(pdf - want) <= 1e-9 * want))
+				fail_msg("point %d sample %u: pdf %g, the hit path's %g", k, i, pdf,
+					 want);
+		}
+}
+
+/* Irradiance at p (normal n) from the triangle at radiance 1: Lambert's
+ * formula for a polygon, E = 1/2 sum over edges of the angle the edge
+ * subtends times n . (the unit normal of its plane through p). */
+static double lambert(struct em_vec3 p, struct em_vec3 n, const struct em_vec3 v[3])
+{
+	double e = 0;
+	for (int i = 0; i < 3; i++) {
+		struct em_vec3 a = em_vec3_sub(v[i], p), b = em_vec3_sub(v[(i + 1) % 3], p);
+		em_vec3_unit(&a);
+		em_vec3_unit(&b);
+		struct em_vec3 g = em_vec3_cross(a, b);
+		double theta = atan2(em_vec3_len(g), em_vec3_dot(a, b));
+		em_vec3_unit(&g);
+		e += theta * em_vec3_dot(n, g);
+	}
+	return fabs(e) / 2;
+}
+
+/* The same estimated from N samples of the light sampler. */
+static double estimate(struct em_vec3 p, struct em_vec3 n, const struct em_vec3 v[3],
+		       uint32_t count)
+{
+	double sum = 0;
+	for (uint32_t i = 0; i < count; i++) {
+		double u[2], bary[2], pdf;
+		em_qmc_2d(3, i, 0, u);
+		if (!em_light_tri_sample(p, v, u, bary, &pdf))
+			continue;
+		struct em_vec3 w = em_vec3_sub(bary_point(v, bary[0], bary[1]), p);
+		em_vec3_unit(&w);
+		double c = em_vec3_dot(n, w);
+		sum += c > 0 ? c / pdf : 0;
+	}
+	return sum / count;
+}
+
+static void light_tri_sample__irradiance_near_a_triangle__lambert_form_factor(void **state)
+{
+	(void)state;
+	/* receivers facing the triangle, straight and tilted (it stays above
+	 * their horizon) */
+	struct em_vec3 n[] = { { 0, 0, -1 }, { 0.3, -0.2, -1 } };
+	for (int k = 0; k < NLAMBERT; k++)
+		for (int j = 0; j < 2; j++) {
+			struct em_vec3 nn = n[j], p = points[k];
+			em_vec3_unit(&nn);
+			if (p.z < 0) /* below the triangle: face up */
+				nn = em_vec3_scale(nn, -1.0);
+			bool above = true; /* the whole triangle above its horizon */
+			for (int i = 0; i < 3; i++)
+				above = above && em_vec3_dot(nn, em_vec3_sub(tri[i], p)) > 0;
+			if (!above)
+				continue;
+			double want = lambert(p, nn, tri), got = estimate(p, nn, tri, 4096);
+			if (!(fabs(got - want) <= 0.01 * want))
+				fail_msg("point %d, normal %d: E %.6f, Lambert %.6f", k, j, got, want);
+		}
+}
+
+/* ---- a bake's lights ---- */
+
+/* Two emitting triangles, the second of 3 times the power (half the area,
+ * 6 times the radiance), and a wall that does not emit. */
+static const char scene[] = "mtllib lights.mtl\n"
+			    "v 0 2 0\nv 1 2 0\nv 0 2 1\nv 3 2 0\nv 4 2 0\nv 3 2 0.5\n"
+			    "v 0 0 -1\nv 5 0 -1\nv 0 3 -1\n"
+			    "usemtl dim\nf 1 2 3\nusemtl bright\nf 4 5 6\nusemtl wall\nf 7 8 9\n";
+static const char mtl[] = "newmtl dim\nKd 0 0 0\nKe 1 1 1\n"
+			  "newmtl bright\nKd 0 0 0\nKe 6 3 9\n"
+			  "newmtl wall\nKd 0.5 0.5 0.5\n";
+
+static void light_sample__two_emitters__picked_by_power_with_the_hit_pdf(void **state)
+{
+	(void)state;
+	char dir[] = "/tmp/test_light_XXXXXX", path[64];
+	assert_non_null(mkdtemp(dir));
+	snprintf(path, sizeof path, "%s/lights.mtl", dir);
+	FILE *f = fopen(path, "w");
+	assert_non_null(f);
+	fputs(mtl, f);
+	assert_int_equal(fclose(f), 0);
+	struct em_mesh m;
+	struct em_bake_opts o;
+	struct em_bake *b;
+	assert_int_equal(em_obj_parse_mem(scene, sizeof scene - 1, "lights.obj", dir, NULL, &m, NULL),
+			 EM_OK);
+	em_bake_opts_init(&o);
+	assert_int_equal(em_bake_create(&b, &m, &o, NULL), EM_OK);
+	assert_int_equal(em_bake_emitters(b), 2);
+	struct em_vec3 p = em_vec3(1.5, 0.5, 0.2);
+	int picks[2] = { 0, 0 };
+	enum { COUNT = 4096 };
+	for (uint32_t i = 0; i < COUNT; i++) {
+		double u[3];
+		em_qmc_2d(9, i, 0, u);
+		u[2] = em_qmc_1d(9, i, 2);
+		struct em_light_sample s;
+		assert_true(em_light_sample(b, p, u[2], u, &s));
+		assert_true(s.tri == 0 || s.tri == 1);
+		picks[s.tri]++;
+		assert_near(s.q.y, 2, 1e-12);
+		double want = em_light_pdf(b, p, s.tri, s.q);
+		assert_true(fabs(s.pdf - want) <= 1e-9 * want);
+	}
+	/* the powers are 0.5 * 1 and 0.25 * 6: a quarter and three quarters;
+	 * a stratified pick has them to the sample */
+	assert_int_equal(picks[0], COUNT / 4);
+	assert_int_equal(picks[1], 3 * COUNT / 4);
+	assert_true(em_light_pdf(b, p, 2, em_vec3(1, 1, -1)) == 0);
+	em_bake_free(b);
+	em_mesh_release(&m);
+	remove(path);
+	rmdir(dir);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(light_tri_pdf__midpoint_quadrature_over_the_triangle__integrates_to_one),
+		cmocka_unit_test(light_tri_pdf__cube_face_half__one_over_pi_over_3),
+		cmocka_unit_test(light_tri_sample__points__on_the_triangle_with_the_hit_pdf),
+		cmocka_unit_test(light_tri_sample__irradiance_near_a_triangle__lambert_form_factor),
+		cmocka_unit_test(light_sample__two_emitters__picked_by_power_with_the_hit_pdf),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
