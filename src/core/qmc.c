@@ -50,34 +50,50 @@ static uint32_t owen_scramble(uint32_t x, uint32_t seed)
 	return reverse_bits(laine_karras(reverse_bits(x), seed));
 }
 
-/* Sobol dimension 1: Joe and Kuo's first polynomial (s = 1, a = 0,
- * m1 = 1), whose direction numbers follow v(k+1) = v(k) ^ v(k) >> 1. */
-static uint32_t sobol1(uint32_t index)
+/* Sobol dimension 1, Joe and Kuo's first polynomial (s = 1, a = 0,
+ * m1 = 1), bit-reversed: its generator matrix is Pascal's triangle mod 2,
+ * and C(t, r) is odd when the bits of r are a subset of t's (Lucas), so
+ * output bit r is the XOR of the index bits t that contain r: a superset
+ * sum over the 5 bits of the bit positions, 5 shift-mask steps instead of
+ * a loop over 32 direction numbers. */
+static uint32_t sobol1_reversed(uint32_t i)
 {
-	uint32_t x = 0;
-	for (uint32_t v = 1u << 31; index; index >>= 1, v ^= v >> 1)
-		if (index & 1)
-			x ^= v;
-	return x;
+	i ^= (i >> 1) & 0x55555555u;
+	i ^= (i >> 2) & 0x33333333u;
+	i ^= (i >> 4) & 0x0f0f0f0fu;
+	i ^= (i >> 8) & 0x00ff00ffu;
+	return i ^ (i >> 16);
 }
 
-/* Dimension dim of point index, as 32 fraction bits. */
-static uint32_t point(uint64_t key, uint32_t index, uint32_t dim)
+/* Dimensions 2 group and 2 group + 1 of point index, as 32 fraction
+ * bits. Owen scrambling reverses the bits to hash them and back; Sobol
+ * dimension 0 (van der Corput) is the index reversed, and dimension 1
+ * comes reversed, so each value is one reversal. */
+static void pair(uint64_t key, uint32_t index, uint32_t group, uint32_t out[2])
 {
-	uint64_t h = mix(key ^ mix((uint64_t)(dim >> 1) + 0x9e3779b97f4a7c15u));
+	/* splitmix64's stream: the group's seeds from the key */
+	uint64_t h = mix(key + (group + 1) * 0x9e3779b97f4a7c15u), h2 = mix(h);
 	uint32_t i = owen_scramble(index, (uint32_t)h);
-	/* dimension 0 is van der Corput: the index's bits reversed */
-	uint32_t x = dim & 1 ? sobol1(i) : reverse_bits(i);
-	return owen_scramble(x, (uint32_t)(mix(h + 1 + (dim & 1)) >> 32));
+	out[0] = reverse_bits(laine_karras(i, (uint32_t)(h >> 32)));
+	out[1] = reverse_bits(laine_karras(sobol1_reversed(i), (uint32_t)h2));
 }
 
 double em_qmc_1d(uint64_t key, uint32_t index, uint32_t dim)
 {
-	return (double)point(key, index, dim) * 0x1p-32;
+	uint32_t x[2];
+	pair(key, index, dim >> 1, x);
+	return (double)x[dim & 1] * 0x1p-32;
 }
 
 void em_qmc_2d(uint64_t key, uint32_t index, uint32_t dim, double out[2])
 {
-	out[0] = em_qmc_1d(key, index, dim);
-	out[1] = em_qmc_1d(key, index, dim + 1);
+	if (dim & 1) { /* across two pairs */
+		out[0] = em_qmc_1d(key, index, dim);
+		out[1] = em_qmc_1d(key, index, dim + 1);
+		return;
+	}
+	uint32_t x[2];
+	pair(key, index, dim >> 1, x);
+	out[0] = (double)x[0] * 0x1p-32;
+	out[1] = (double)x[1] * 0x1p-32;
 }

@@ -1,39 +1,16 @@
 /* shade.c: what a ray brings back: surfaces at hits (materials and
  * textures), the background, and path-traced radiance: Lambertian
  * diffuse, emission, perfect mirrors (illum 3 and 5), next-event
- * estimation on the emissive triangles (area-weighted) combined with BSDF
- * sampling by the power heuristic, Russian roulette from `rr_depth`, at most `max_bounces`. */
+ * estimation on the emissive triangles (light.c) combined with BSDF
+ * sampling by the power heuristic, Russian roulette from `rr_depth`, at
+ * most `max_bounces`; every random number is a dimension of the sample
+ * sequence (qmc.h). */
 #include <math.h>
 #include <string.h>
 
 #include "bake_impl.h"
+#include "envmap/qmc.h"
 #include "light.h"
-
-/* ---- random numbers: a counter hash per sample, so results do not
- * depend on which thread takes which tile ---- */
-
-static uint64_t mix(uint64_t z)
-{
-	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-	z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-	return z ^ (z >> 31);
-}
-
-struct rng {
-	uint64_t s;
-};
-
-static double rnd(struct rng *r)
-{
-	r->s += 0x9e3779b97f4a7c15u;
-	return (double)(mix(r->s) >> 11) * 0x1p-53;
-}
-
-static struct rng rng_for(uint64_t seed, uint64_t key, uint32_t index)
-{
-	struct rng r = { mix(seed ^ mix(key ^ mix(index))) };
-	return r;
-}
 
 /* Bilinear, repeating, v up (OBJ's texture coordinates). */
 static void tex_sample(const struct tex *t, double u, double v, double out[3])
@@ -144,6 +121,10 @@ void em_shade_background(const struct em_bake *b, struct em_vec3 dir, double out
 
 /* ---- path tracing ---- */
 
+/* The dimensions (qmc.h) each bounce draws, from the path's first even
+ * dimension on: the 2D samples as pairs, the two 1D ones sharing one. */
+enum { DIM_LIGHT = 0, DIM_BSDF = 2, DIM_PICK = 4, DIM_ROULETTE = 5, PATH_DIMS = 6 };
+
 static double max3(const double a[3])
 {
 	return fmax(a[0], fmax(a[1], a[2]));
@@ -153,10 +134,10 @@ static double max3(const double a[3])
  * one light sample, weighted against BSDF sampling by the power
  * heuristic. */
 static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3 o,
-		   struct rng *r, const double beta[3], double L[3], uint64_t *rays)
+		   double u_pick, const double u[2], const double beta[3], double L[3],
+		   uint64_t *rays)
 {
 	struct em_light_sample ls;
-	double u_pick = rnd(r), u[2] = { rnd(r), rnd(r) };
 	if (!em_light_sample(b, o, u_pick, u, &ls))
 		return;
 	/* from the offset origin, so that the shadow ray stops short of the
@@ -184,9 +165,9 @@ static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3
 		L[k] += beta[k] * s->kd[k] / EM_PI * e.ke[k] * cx / pl * w;
 }
 
-static struct em_vec3 cosine_dir(struct em_vec3 n, struct rng *r)
+static struct em_vec3 cosine_dir(struct em_vec3 n, const double u[2])
 {
-	double u1 = rnd(r), u2 = rnd(r), rr = sqrt(u1), ph = 2 * EM_PI * u2;
+	double u1 = u[0], u2 = u[1], rr = sqrt(u1), ph = 2 * EM_PI * u2;
 	double x = rr * cos(ph), y = rr * sin(ph), z = sqrt(fmax(0.0, 1 - u1));
 	struct em_vec3 t = em_vec3_cross(n, fabs(n.x) > 0.9 ? em_vec3(0, 1, 0) : em_vec3(1, 0, 0));
 	em_vec3_unit(&t);
@@ -199,7 +180,9 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 		   const struct em_hit *first, uint64_t key, uint32_t index,
 		   uint32_t dim0, double L[3], uint64_t *rays)
 {
-	struct rng r = rng_for(b->o.seed, key ^ dim0, index);
+	/* the seed changes every scrambling (qmc.c hashes the key) */
+	key ^= b->o.seed * 0x9e3779b97f4a7c15u;
+	uint32_t d = dim0 + (dim0 & 1); /* pairs start at even dimensions */
 	double beta[3] = { 1, 1, 1 }, pdf_bsdf = 0;
 	bool specular = true;
 	struct em_hit h = *first;
@@ -207,7 +190,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 	struct em_vec3 dir = em_vec3_from_float(primary->dir);
 	em_vec3_unit(&dir);
 	L[0] = L[1] = L[2] = 0;
-	for (int depth = 0; depth <= b->o.max_bounces; depth++) {
+	for (int depth = 0; depth <= b->o.max_bounces; depth++, d += PATH_DIMS) {
 		if (isinf(h.t)) {
 			double bg[3];
 			em_shade_background(b, dir, bg);
@@ -240,9 +223,13 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 		} else {
 			if (max3(s.kd) <= 0)
 				return;
+			double ul[2], ub[2];
+			em_qmc_2d(key, index, d + DIM_LIGHT, ul);
+			em_qmc_2d(key, index, d + DIM_BSDF, ub);
 			if (b->nlights)
-				direct(b, &s, o, &r, beta, L, rays);
-			nd = cosine_dir(s.n, &r);
+				direct(b, &s, o, em_qmc_1d(key, index, d + DIM_PICK), ul, beta, L,
+				       rays);
+			nd = cosine_dir(s.n, ub);
 			pdf_bsdf = fmax(em_vec3_dot(s.n, nd), 0.0) / EM_PI;
 			if (em_vec3_dot(s.ng, nd) <= 0)
 				return; /* below the geometric surface */
@@ -254,7 +241,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			return;
 		if (depth + 1 >= b->o.rr_depth) {
 			double q = fmin(0.95, max3(beta));
-			if (!(q > 0) || rnd(&r) >= q)
+			if (!(q > 0) || em_qmc_1d(key, index, d + DIM_ROULETTE) >= q)
 				return;
 			for (int k = 0; k < 3; k++)
 				beta[k] /= q;
