@@ -19,7 +19,7 @@ static void bake_opts_init__the_documented_defaults(void **state)
 	em_bake_opts_init(&o);
 	assert_int_equal(o.shade, EM_SHADE_PATH);
 	assert_int_equal(o.max_bounces, 64);
-	assert_int_equal(o.rr_depth, 8);
+	assert_int_equal(o.rr_depth, 3);
 	assert_true(o.seed == 1);
 	assert_int_equal(o.spp, 0);
 	assert_false(o.origin_set);

@@ -40,7 +40,7 @@ struct em_bake_opts {
 	int max_bounces;                 /* a path ends after this many surface
 					  * interactions: 64 */
 	int rr_depth;                    /* Russian roulette from this bounce on:
-					  * 8 (0: from the first) */
+					  * 3 (0: from the first) */
 	uint64_t seed;                   /* 1 */
 	float background[3];             /* radiance of escaping rays (black) ... */
 	const struct em_sampler *bg_map; /* ... or this map's (bilinear); not owned */

@@ -30,7 +30,7 @@ static const struct cli_opt bake_opts[] = {
 	  OPT_SEED, NULL },
 	{ "max-bounces", 0, "N", "a path ends after N bounces (default 64)", OPT_BOUNCES, NULL },
 	{ "bounces", 0, "N", "the same as --max-bounces", OPT_BOUNCES, NULL },
-	{ "rr-depth", 0, "N", "Russian roulette from bounce N on (default 8)", OPT_RR_DEPTH,
+	{ "rr-depth", 0, "N", "Russian roulette from bounce N on (default 3)", OPT_RR_DEPTH,
 	  NULL },
 	{ "background", 0, "R,G,B|MAP", "radiance of rays that escape (default 0,0,0),\n"
 	  "or an environment map of any layout", OPT_BG, NULL },

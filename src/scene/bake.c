@@ -37,7 +37,7 @@ void em_bake_opts_init(struct em_bake_opts *o)
 	memset(o, 0, sizeof *o);
 	o->shade = EM_SHADE_PATH;
 	o->max_bounces = 64;
-	o->rr_depth = 8;
+	o->rr_depth = 3;
 	o->seed = 1;
 }
 

@@ -2,9 +2,9 @@
  * textures), the background, and path-traced radiance: Lambertian
  * diffuse, emission, perfect mirrors (illum 3 and 5), next-event
  * estimation on the emissive triangles (light.c) combined with BSDF
- * sampling by the power heuristic, Russian roulette from `rr_depth`, at
- * most `max_bounces`; every random number is a dimension of the sample
- * sequence (qmc.h). */
+ * sampling by the power heuristic, throughput-based Russian roulette from
+ * `rr_depth`, at most `max_bounces`; every random number is a dimension
+ * of the sample sequence (qmc.h). */
 #include <math.h>
 #include <string.h>
 
@@ -240,7 +240,11 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 		if (depth + 1 > b->o.max_bounces)
 			return;
 		if (depth + 1 >= b->o.rr_depth) {
-			double q = fmin(0.95, max3(beta));
+			/* Cycles' rule: roulette by the square root of the
+			 * throughput (compensations included) goes on more
+			 * often than by the throughput itself (Mitsuba's):
+			 * measured on the lit room, less variance for the time */
+			double q = fmin(1.0, sqrt(max3(beta)));
 			if (!(q > 0) || em_qmc_1d(key, index, d + DIM_ROULETTE) >= q)
 				return;
 			for (int k = 0; k < 3; k++)

@@ -234,9 +234,9 @@ furnace() { # NAME A E WANT MEAN_REL LO HI
 }
 furnace furnace-05 0.5 1 2 0.02 0.7 1.35
 furnace furnace-08 0.8 1 5 0.03 0.6 1.6
-# The same box at the default --rr-depth 8: as good
+# The same box at --rr-depth 8: as good
 setup=
-must bake "$T/furnace-05.obj" --to latlong --size 16 --spp 16 $F -o "$T/furnace-b8.exr"
+must bake "$T/furnace-05.obj" --to latlong --size 16 --spp 16 --rr-depth 8 $F -o "$T/furnace-b8.exr"
 run info --json "$T/furnace-b8.exr"
 m=$(jarr mean_radiance "$T/out")
 note "furnace a=0.5 e=1, 16 spp, --rr-depth 8: mean_radiance $m"
