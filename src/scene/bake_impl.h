@@ -71,8 +71,9 @@ void em_shade_surface(const struct em_bake *b, struct em_vec3 org,
 void em_shade_background(const struct em_bake *b, struct em_vec3 dir,
 			 double out[3]);
 /* Path-traced radiance along a primary ray whose first hit is known,
- * with sample index of the sequence keyed by key, dimensions dim0 and up
- * (bake.h's em_bake_trace). */
+ * with sample index of the sequence keyed by key (and the bake's seed),
+ * dimensions dim0 and up (bake.h's em_bake_trace): from the first even
+ * one on, six per bounce. */
 void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 		   const struct em_hit *first, uint64_t key, uint32_t index,
 		   uint32_t dim0, double L[3], uint64_t *rays);

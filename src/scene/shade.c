@@ -122,8 +122,9 @@ void em_shade_background(const struct em_bake *b, struct em_vec3 dir, double out
 /* ---- path tracing ---- */
 
 /* The dimensions (qmc.h) each bounce draws, from the path's first even
- * dimension on: the 2D samples as pairs, the two 1D ones sharing one. */
-enum { DIM_LIGHT = 0, DIM_BSDF = 2, DIM_PICK = 4, DIM_ROULETTE = 5, PATH_DIMS = 6 };
+ * dimension on: the 2D samples as pairs, and the light pick and the
+ * roulette sharing one (one evaluation of the pair). */
+enum { DIM_LIGHT = 0, DIM_BSDF = 2, DIM_PICK_ROULETTE = 4, PATH_DIMS = 6 };
 
 static double max3(const double a[3])
 {
@@ -146,6 +147,8 @@ static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3
 	double dist = em_vec3_len(wi);
 	if (!(dist > 2 * b->eps) || !em_vec3_unit(&wi))
 		return;
+	/* none below the geometric surface: BSDF sampling ends there too, and
+	 * MIS needs both strategies over the same directions */
 	double cx = em_vec3_dot(s->n, wi);
 	if (cx <= 0 || em_vec3_dot(s->ng, wi) <= 0)
 		return;
@@ -215,6 +218,8 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 		float of[3];
 		em_vec3_to_float(em_vec3_add(s.p, em_vec3_scale(s.ng, b->eps)), of);
 		struct em_vec3 o = em_vec3_from_float(of), nd;
+		double uq[2]; /* the light pick, the roulette */
+		em_qmc_2d(key, index, d + DIM_PICK_ROULETTE, uq);
 		if (s.mirror) {
 			nd = em_vec3_sub(dir, em_vec3_scale(s.n, 2 * em_vec3_dot(s.n, dir)));
 			for (int k = 0; k < 3; k++)
@@ -227,8 +232,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			em_qmc_2d(key, index, d + DIM_LIGHT, ul);
 			em_qmc_2d(key, index, d + DIM_BSDF, ub);
 			if (b->nlights)
-				direct(b, &s, o, em_qmc_1d(key, index, d + DIM_PICK), ul, beta, L,
-				       rays);
+				direct(b, &s, o, uq[0], ul, beta, L, rays);
 			nd = cosine_dir(s.n, ub);
 			pdf_bsdf = fmax(em_vec3_dot(s.n, nd), 0.0) / EM_PI;
 			if (em_vec3_dot(s.ng, nd) <= 0)
@@ -245,7 +249,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			 * often than by the throughput itself (Mitsuba's):
 			 * measured on the lit room, less variance for the time */
 			double q = fmin(1.0, sqrt(max3(beta)));
-			if (!(q > 0) || em_qmc_1d(key, index, d + DIM_ROULETTE) >= q)
+			if (!(q > 0) || uq[1] >= q)
 				return;
 			for (int k = 0; k < 3; k++)
 				beta[k] /= q;
