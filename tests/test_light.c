@@ -100,6 +100,42 @@ static void light_tri_sample__points__on_the_triangle_with_the_hit_pdf(void **st
 		}
 }
 
+/* Slivers, points by an edge, a vertex or in the plane: every sample is
+ * refused or on the triangle with a finite pdf, the hit path's. */
+static void light_tri_sample__awkward_triangles_and_points__finite_or_refused(void **state)
+{
+	(void)state;
+	uint64_t z = 7;
+	int taken = 0;
+	for (int t = 0; t < 2000; t++) {
+		double r[12];
+		for (int k = 0; k < 12; k++) {
+			z = z * 6364136223846793005u + 1442695040888963407u;
+			r[k] = (double)(z >> 11) * 0x1p-53 * 2 - 1;
+		}
+		struct em_vec3 v[3] = { { r[0], r[1], r[2] }, { r[3], r[4], r[5] }, { r[6], r[7], r[8] } };
+		if (t % 4 == 1) /* a sliver */
+			v[2] = em_vec3_add(bary_point(v, 0.5, 0), em_vec3_scale(em_vec3(r[9], r[10], r[11]), 1e-7));
+		struct em_vec3 p = em_vec3(r[9], r[10], r[11]);
+		if (t % 4 == 2) /* by an edge */
+			p = em_vec3_add(bary_point(v, 0.5, 0), em_vec3_scale(p, 1e-6));
+		if (t % 4 == 3) /* in the plane */
+			p = bary_point(v, 1.5 + r[9], r[10]);
+		for (uint32_t i = 0; i < 16; i++) {
+			double u[2], bary[2] = { -1, -1 }, pdf = -1;
+			em_qmc_2d((uint64_t)t, i, 0, u);
+			if (!em_light_tri_sample(p, v, u, bary, &pdf))
+				continue;
+			taken++;
+			assert_true(bary[0] >= 0 && bary[1] >= 0 && bary[0] + bary[1] <= 1 + 1e-12);
+			assert_true(isfinite(pdf) && pdf > 0);
+			double want = em_light_tri_pdf(p, v, bary_point(v, bary[0], bary[1]));
+			assert_true(fabs(pdf - want) <= 1e-6 * want);
+		}
+	}
+	assert_true(taken > 2000 * 16 / 2);
+}
+
 /* Irradiance at p (normal n) from the triangle at radiance 1: Lambert's
  * formula for a polygon, E = 1/2 sum over edges of the angle the edge
  * subtends times n . (the unit normal of its plane through p). */
@@ -221,6 +257,7 @@ int main(void)
 		cmocka_unit_test(light_tri_pdf__midpoint_quadrature_over_the_triangle__integrates_to_one),
 		cmocka_unit_test(light_tri_pdf__cube_face_half__one_over_pi_over_3),
 		cmocka_unit_test(light_tri_sample__points__on_the_triangle_with_the_hit_pdf),
+		cmocka_unit_test(light_tri_sample__awkward_triangles_and_points__finite_or_refused),
 		cmocka_unit_test(light_tri_sample__irradiance_near_a_triangle__lambert_form_factor),
 		cmocka_unit_test(light_sample__two_emitters__picked_by_power_with_the_hit_pdf),
 	};

@@ -83,17 +83,19 @@ static struct em_vec3 arvo(const struct spherical *s, const double u[2])
 }
 
 /* Barycentrics of v[1], v[2] where the ray from p along w meets v's
- * plane (Moller-Trumbore), clamped into the triangle against rounding. */
+ * plane (Moller-Trumbore), clamped into the triangle against rounding;
+ * false when there is none. */
 static bool barycentric(struct em_vec3 p, const struct em_vec3 v[3], struct em_vec3 w,
 			double bary[2])
 {
 	struct em_vec3 e1 = em_vec3_sub(v[1], v[0]), e2 = em_vec3_sub(v[2], v[0]);
 	struct em_vec3 s1 = em_vec3_cross(w, e2), sv = em_vec3_sub(p, v[0]);
 	double div = em_vec3_dot(s1, e1);
-	if (div == 0)
-		return false;
-	double b1 = clamp(em_vec3_dot(sv, s1) / div, 0, 1);
-	double b2 = clamp(em_vec3_dot(w, em_vec3_cross(sv, e1)) / div, 0, 1);
+	double b1 = em_vec3_dot(sv, s1) / div, b2 = em_vec3_dot(w, em_vec3_cross(sv, e1)) / div;
+	if (!isfinite(b1) || !isfinite(b2))
+		return false; /* w along the plane, or a degenerate construction */
+	b1 = clamp(b1, 0, 1);
+	b2 = clamp(b2, 0, 1);
 	double sum = b1 + b2;
 	bary[0] = sum > 1 ? b1 / sum : b1;
 	bary[1] = sum > 1 ? b2 / sum : b2;
