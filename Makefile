@@ -167,17 +167,19 @@ demo: envmap
 BENCH_BIN := $(BUILD)/bench/bench_resample
 BENCH_OBJ := $(BUILD)/bench/bench_obj
 BENCH_EMBREE := $(BUILD)/bench/bench_embree
+BENCH_QUALITY := $(BUILD)/bench/bench_quality
 
 $(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIB_OBJ) | deps
 	$(say) LD $@
 	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ $(LIBS)
 
-bench: envmap $(BENCH_BIN) $(BENCH_OBJ) $(BENCH_EMBREE)
+bench: envmap $(BENCH_BIN) $(BENCH_OBJ) $(BENCH_EMBREE) $(BENCH_QUALITY)
 	@sh bench/lookup.sh ./envmap
 	@sh bench/convert.sh ./envmap $(BENCH_BIN)
 	@$(BENCH_OBJ)
 	@sh bench/bake.sh ./envmap $(BENCH_EMBREE)
 	@sh bench/ibl.sh ./envmap $(BUILD)/bench/bench_ibl
+	@sh bench/bake_cycles.sh ./envmap $(BENCH_QUALITY) $(BENCH_EMBREE)
 
 # bash completion where bash-completion loads it on demand; zsh's in its
 # site-functions, pointed at the bash one (tools/completion/_envmap)

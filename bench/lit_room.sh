@@ -22,8 +22,9 @@ elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.3f", b - a }'; }
 # cycles OUT SPP [cycles_render.py args...]: render $scene from $probe
 # (the lit room unless changed) with Cycles, 512x256, 16 bounces, box filter,
 # columns flipped into envmap's orientation. Sets cycles_wall (the whole
-# blender process) and cycles_op (its TIMING line's render op: Cycles'
-# sync, BVH, render and the EXR write, without Blender's start-up).
+# blender process), cycles_op (its TIMING line's render op: Cycles'
+# sync, BVH, render and the EXR write, without Blender's start-up) and
+# cycles_sampling (the path tracing alone).
 cycles() {
 	out=$1 spp=$2
 	shift 2
@@ -37,6 +38,10 @@ cycles() {
 	}
 	cycles_wall=$(elapsed "$t0")
 	cycles_op=$(sed -n 's/^TIMING:.* render op \([0-9.]*\) s.*/\1/p' "$out.log")
+	# the log's clock from its first sample to "Finished": path tracing alone
+	cycles_sampling=$(awk -F'|' '/\| Sample 0\// && !a { a = $2 } /\| Finished/ { b = $2 }
+		function sec(t, n, f) { sub(/.*Time:/, "", t); n = split(t, f, ":"); return n == 3 ? f[1] * 3600 + f[2] * 60 + f[3] : f[1] * 60 + f[2] }
+		END { printf "%.3f", sec(b) - sec(a) }' "$out.log")
 	"$qtool" flip "$out.raw.exr" "$out"
 	rm -f "$out.raw.exr"
 }
