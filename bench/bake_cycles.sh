@@ -30,6 +30,8 @@ if ! sh "$top/tools/bench_deps.sh" >/dev/null 2>&1; then
 fi
 . "$top/bench/lit_room.sh"
 lit_ref
+# other work on the machine skews every timing below, the thread scaling most
+echo "bake_cycles: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 best() { awk -v a="$1" -v b="$2" 'BEGIN { print (a < b ? a : b) }'; }

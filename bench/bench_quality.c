@@ -7,14 +7,15 @@
  *       MSE of TEST against REF, solid-angle weighted, mean of R G B, in
  *       three disjoint regions of texels, from the room's geometry (the
  *       constants below are tools/make_scenes.py's lit_room()):
- *         emitter  any of 4 x 4 points over the texel's footprint sees the
- *                  emitter: these are left out of the other regions (in
- *                  both renderers their inside is exactly Ke and their
- *                  edge noise is the box filter's coverage of a 20x
- *                  brighter shape, which would swamp the room's MSE)
- *         ceiling  the rest whose centre ray hits the ceiling within 1 m
- *                  of the emitter's centre (the light's near field, where
- *                  area sampling's 1/d^2 is noisy)
+ *         emitter  all of 4 x 4 points over the texel's footprint see the
+ *                  emitter: left out of the others, as neither renderer
+ *                  has noise to show there (Ke exactly but for slivers of
+ *                  edge; their MSE is printed: ~1e-3 on values of 20)
+ *         ceiling  the near field of the light, where area sampling's
+ *                  1/d^2 is noisy: texels partly on the emitter (their
+ *                  rest is the ceiling right beside it, or behind it 2 cm
+ *                  above) and those whose centre ray hits the ceiling
+ *                  within 1 m of the emitter's centre
  *         other    every other texel
  *       and "all" = ceiling + other.  Also the means (all texels, emitter
  *       included) and the orientation checks: TEST against REF as it is
@@ -85,10 +86,14 @@ static int exit_wall(struct em_vec3 d, double hit[3])
 static enum region classify(const struct em_layout_geom *g, int col, int row)
 {
 	struct em_vec3 d;
+	int seen = 0;
 	for (int i = 0; i < 16; i++)
-		if (em_layout_pos_to_dir(g, col + (i % 4 + 0.5) / 4, row + (i / 4 + 0.5) / 4, &d) &&
-		    sees_emitter(d))
-			return R_EMITTER;
+		seen += em_layout_pos_to_dir(g, col + (i % 4 + 0.5) / 4, row + (i / 4 + 0.5) / 4, &d) &&
+			sees_emitter(d);
+	if (seen == 16)
+		return R_EMITTER;
+	if (seen > 0)
+		return R_CEILING;
 	double hit[3];
 	em_layout_texel_to_dir(g, col, row, &d);
 	int wall = exit_wall(d, hit);
