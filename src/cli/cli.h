@@ -156,6 +156,9 @@ enum {
  * --tonemap, --face-names). */
 extern const struct cli_opt cli_output_file_opts[];
 extern const struct cli_opt cli_output_opts[];
+/* --exposure and --tonemap alone (in cli_output_opts), for commands
+ * writing radiance that is not a map (render). */
+extern const struct cli_opt cli_output_tone_opts[];
 
 struct cli_output {
 	const char *path, *to_name;
@@ -202,5 +205,6 @@ int cli_output_write(const struct cli_output *o, const char *path,
 extern const struct cli_command cli_cmd_bake, cli_cmd_convert, cli_cmd_diff,
 	cli_cmd_info, cli_cmd_lookup;
 extern const struct cli_command cli_cmd_prefilter, cli_cmd_sh, cli_cmd_dfg;
+extern const struct cli_command cli_cmd_render;
 
 #endif

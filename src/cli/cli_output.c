@@ -45,14 +45,20 @@ const struct cli_opt cli_output_file_opts[] = {
 	CLI_OPT_END,
 };
 
+/* Radiance to display: any radiance image's (render's too). */
+const struct cli_opt cli_output_tone_opts[] = {
+	{ "exposure", 0, "EV", "scale radiance by 2^EV", CLI_OUT_EXPOSURE, NULL },
+	{ "tonemap", 0, "CURVE", "PNG: none (clip at 1, default), reinhard, aces",
+	  CLI_OUT_TONEMAP, NULL },
+	CLI_OPT_END,
+};
+
 /* An environment map's output: the file's options and the map's. */
 const struct cli_opt cli_output_opts[] = {
 	CLI_OPT_GROUP(output_path),
 	{ "to", 't', "LAYOUT", "output layout: {layouts}", CLI_OUT_TO, NULL },
 	{ "size", 's', "N", "output size: {sizes}", CLI_OUT_SIZE, NULL },
-	{ "exposure", 0, "EV", "scale radiance by 2^EV", CLI_OUT_EXPOSURE, NULL },
-	{ "tonemap", 0, "CURVE", "PNG: none (clip at 1, default), reinhard, aces",
-	  CLI_OUT_TONEMAP, NULL },
+	CLI_OPT_GROUP(cli_output_tone_opts),
 	CLI_OPT_GROUP(cli_opt_face_names),
 	CLI_OPT_GROUP(file_opts),
 	CLI_OPT_END,

@@ -1,0 +1,307 @@
+/* render.c: the object (the analytic unit ball, or a mesh through the
+ * ray tracer), the camera's rays and the pixel loop. A mirror pixel's
+ * footprint is the solid angle between the reflections of its own ray
+ * and of the rays one pixel right and one down (ray differentials, taken
+ * by tracing the neighbours: the ball's curvature and a mesh's shading
+ * normals alike), so a small ball reads the map's coarse levels. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render_def.h"
+
+void em_render_opts_init(struct em_render_opts *o)
+{
+	struct em_camera c;
+	memset(o, 0, sizeof *o);
+	em_camera_init(&c);
+	em_view_init(&o->view, &c, 512, 512);
+	em_mat_parse("mirror", &o->mat);
+	o->scale = 1.0f;
+	o->radius = 1.0;
+	o->spp = 64;
+	o->seed = 1;
+}
+
+/* The mesh moved into the unit ball (its bounds' centre to the origin,
+ * its farthest vertex at distance 1), as a BVH. */
+static enum em_err build_mesh(struct em_render *r, const struct em_mesh *m)
+{
+	if (m->ntris == 0)
+		return EM_ERR_INVALID;
+	struct em_vec3 c = em_vec3_scale(em_vec3_add(em_vec3_from_float(m->bmin),
+						     em_vec3_from_float(m->bmax)), 0.5);
+	double far2 = 0.0;
+	for (size_t i = 0; i < 3 * m->ntris; i++) {
+		struct em_vec3 d = em_vec3_sub(em_vec3_from_float(m->pos + 3 * (size_t)m->tri[i]), c);
+		far2 = fmax(far2, em_vec3_dot(d, d));
+	}
+	if (!(far2 > 0.0))
+		return EM_ERR_INVALID;
+	struct em_mesh moved = *m;
+	float *pos = malloc(m->nverts * 3 * sizeof *pos);
+	if (!pos)
+		return EM_ERR_NOMEM;
+	r->mesh_centre = c;
+	r->mesh_scale = 1.0 / sqrt(far2);
+	for (size_t v = 0; v < m->nverts; v++) {
+		struct em_vec3 p = em_vec3_from_float(m->pos + 3 * v);
+		em_vec3_to_float(em_vec3_scale(em_vec3_sub(p, c), r->mesh_scale), pos + 3 * v);
+	}
+	moved.pos = pos;
+	char detail[160];
+	enum em_err e = em_scene_build(&r->bvh, &moved, detail, sizeof detail);
+	free(pos);
+	r->mesh = m;
+	return e;
+}
+
+enum em_err em_render_create(struct em_render **out, const struct em_render_opts *o,
+			     const struct em_sampler *map, const struct em_mesh *mesh,
+			     const struct em_bake *scene)
+{
+	*out = NULL;
+	if ((o->light == EM_LIGHT_SCENE) ? !scene : !map)
+		return EM_ERR_INVALID;
+	if (o->spp < 1 || !(o->radius > 0.0) || !isfinite(o->radius) ||
+	    o->view.width < 1 || o->view.height < 1)
+		return EM_ERR_RANGE;
+	struct em_render *r = calloc(1, sizeof *r);
+	if (!r)
+		return EM_ERR_NOMEM;
+	r->o = *o;
+	r->map = map;
+	r->scene = scene;
+	enum em_err e = mesh ? build_mesh(r, mesh) : EM_OK;
+	if (e == EM_OK && o->light == EM_LIGHT_MAP)
+		e = em_render_shade_init(r);
+	if (e != EM_OK) {
+		em_render_free(r);
+		return e;
+	}
+	*out = r;
+	return EM_OK;
+}
+
+void em_render_free(struct em_render *r)
+{
+	if (!r)
+		return;
+	em_render_shade_release(r);
+	em_scene_free(r->bvh);
+	free(r);
+}
+
+/* A surface point of the object (unit-ball frame). */
+struct surf {
+	bool hit;
+	struct em_vec3 p, n, refl; /* n: unit, facing the ray */
+	struct em_vec3 wo;         /* towards the viewer: -ray */
+};
+
+static void sphere_hit(struct em_vec3 o, struct em_vec3 d, struct surf *s)
+{
+	double b = em_vec3_dot(o, d), c = em_vec3_dot(o, o) - 1.0, disc = b * b - c;
+	s->hit = disc >= 0.0;
+	if (!s->hit)
+		return;
+	s->p = em_vec3_add(o, em_vec3_scale(d, -b - sqrt(disc)));
+	s->n = s->p;
+	em_vec3_normalize(&s->n);
+}
+
+/* The mesh's shading normal at a hit (the interpolated vertex normals,
+ * else the geometric one), facing the ray. */
+static void mesh_normal(const struct em_render *r, const struct em_hit *h,
+			struct em_vec3 d, struct em_vec3 *n)
+{
+	const struct em_mesh *m = r->mesh;
+	struct em_vec3 ng = em_vec3_from_float(h->ng);
+	if (em_vec3_dot(ng, d) > 0.0)
+		ng = em_vec3_scale(ng, -1.0);
+	em_vec3_normalize(&ng);
+	*n = ng;
+	if (!m->tri_nrm)
+		return;
+	const uint32_t *k = m->tri_nrm + 3 * (size_t)h->tri;
+	if (k[0] == EM_OBJ_NONE || k[1] == EM_OBJ_NONE || k[2] == EM_OBJ_NONE)
+		return;
+	double w[3] = { 1.0 - (double)h->u - (double)h->v, (double)h->u, (double)h->v };
+	struct em_vec3 s = em_vec3(0, 0, 0);
+	for (int i = 0; i < 3; i++)
+		s = em_vec3_add(s, em_vec3_scale(em_vec3_from_float(m->nrm + 3 * (size_t)k[i]), w[i]));
+	if (!em_vec3_normalize(&s))
+		return;
+	*n = em_vec3_dot(s, ng) < 0.0 ? em_vec3_scale(s, -1.0) : s;
+}
+
+/* The object along n rays. */
+static void trace(const struct em_render *r, int n, const struct em_vec3 *org,
+		  const struct em_vec3 *dir, struct surf *s, struct em_ray *rays,
+		  struct em_hit *hits)
+{
+	if (!r->bvh) {
+		for (int i = 0; i < n; i++)
+			sphere_hit(org[i], dir[i], &s[i]);
+	} else {
+		for (int i = 0; i < n; i++) {
+			em_vec3_to_float(org[i], rays[i].org);
+			em_vec3_to_float(dir[i], rays[i].dir);
+			rays[i].tnear = 0.0f;
+			rays[i].tfar = INFINITY;
+		}
+		em_scene_intersect(r->bvh, n, rays, hits, true);
+		for (int i = 0; i < n; i++) {
+			s[i].hit = isfinite(hits[i].t);
+			if (!s[i].hit)
+				continue;
+			s[i].p = em_vec3_add(org[i], em_vec3_scale(dir[i], (double)hits[i].t));
+			mesh_normal(r, &hits[i], dir[i], &s[i].n);
+		}
+	}
+	for (int i = 0; i < n; i++) {
+		s[i].wo = em_vec3_scale(dir[i], -1.0);
+		if (s[i].hit && !em_vec3_reflect(dir[i], s[i].n, &s[i].refl))
+			s[i].hit = false;
+	}
+}
+
+/* The solid angle of the reflected cone: the parallelogram between the
+ * reflections of the neighbours' rays, one pixel apart in x and in y. */
+static double footprint(const struct surf *c, const struct surf *dx, const struct surf *dy)
+{
+	if (!dx->hit || !dy->hit)
+		return 4.0 * EM_PI;
+	struct em_vec3 a = em_vec3_sub(dx->refl, c->refl), b = em_vec3_sub(dy->refl, c->refl);
+	double fp = em_vec3_len(em_vec3_cross(a, b));
+	return fmin(fp, 4.0 * EM_PI);
+}
+
+/* The background along primary ray k's direction d (pixel solid angle
+ * pix). ortho's parallel rays would all see one texel: its backdrop is
+ * the pinhole at the origin of the same frame, a 90-degree vertical field
+ * of view (the window's half height is 1). */
+static void background(const struct em_render *r, struct em_vec3 d, double pix,
+		       uint64_t key, double rgba[4])
+{
+	rgba[3] = r->o.bg == EM_BG_NONE ? 0.0 : 1.0;
+	if (r->o.bg != EM_BG_MAP) {
+		for (int c = 0; c < 3; c++)
+			rgba[c] = r->o.bg == EM_BG_COLOR ? (double)r->o.bg_rgb[c] : 0.0;
+		return;
+	}
+	if (r->o.light == EM_LIGHT_SCENE) {
+		struct em_vec3 o = r->o.origin;
+		if (!r->o.view.ortho)
+			o = em_vec3_add(o, em_vec3_scale(r->o.view.eye, r->o.radius));
+		em_bake_trace(r->scene, o, d, key, 0, 0, rgba);
+		return;
+	}
+	float c[4];
+	em_sampler_sample(r->map, EM_FILTER_AREA, d, pix, c);
+	for (int k = 0; k < 3; k++)
+		rgba[k] = (double)c[k];
+}
+
+static void scene_radiance(const void *ctx, struct em_vec3 org, struct em_vec3 dir,
+			   uint64_t key, uint32_t index, uint32_t dim0, double L[3])
+{
+	em_bake_trace(ctx, org, dir, key, index, dim0, L);
+}
+
+static void shade(const struct em_render *r, const struct surf *s, double fp, uint64_t key,
+		  double rgb[3])
+{
+	struct em_vec3 p = em_vec3_add(r->o.origin, em_vec3_scale(s->p, r->o.radius));
+	struct em_vec3 wo = s->wo;
+	if (r->o.light == EM_LIGHT_MAP)
+		em_render_shade_map(r, p, s->n, wo, s->refl, fp, rgb);
+	else if (r->o.light == EM_LIGHT_REFERENCE)
+		em_truth_shade(&r->o.mat, em_render_map_radiance, r, p, s->n, wo, key, 0,
+			       (uint32_t)r->o.spp, 0, rgb);
+	else
+		em_truth_shade(&r->o.mat, scene_radiance, r->scene, p, s->n, wo, key, 0,
+			       (uint32_t)r->o.spp, 0, rgb);
+}
+
+/* Row y into px: each pixel's ray and its four neighbours' (right, down,
+ * left, up: at the silhouette, where one side misses, the other). */
+static enum em_err render_row(const struct em_render *r, int y, float *px)
+{
+	const struct em_view *v = &r->o.view;
+	enum { K = 5 };
+	static const double ox[K] = { 0, 1, 0, -1, 0 }, oy[K] = { 0, 0, 1, 0, -1 };
+	int w = v->width, n = K * w;
+	struct em_vec3 *org = malloc((size_t)n * 2 * sizeof *org);
+	struct surf *s = malloc((size_t)n * sizeof *s);
+	struct em_ray *rays = r->bvh ? malloc((size_t)n * sizeof *rays) : NULL;
+	struct em_hit *hits = r->bvh ? malloc((size_t)n * sizeof *hits) : NULL;
+	if (!org || !s || (r->bvh && (!rays || !hits))) {
+		free(org);
+		free(s);
+		free(rays);
+		free(hits);
+		return EM_ERR_NOMEM;
+	}
+	struct em_vec3 *dir = org + n;
+	for (int x = 0; x < w; x++)
+		for (int k = 0; k < K; k++)
+			em_view_ray(v, x + 0.5 + ox[k], y + 0.5 + oy[k], &org[K * x + k],
+				    &dir[K * x + k]);
+	trace(r, n, org, dir, s, rays, hits);
+	/* a pixel's solid angle on the axis (ortho's backdrop too: half
+	 * height 1, the 90-degree pinhole) */
+	double pix = (2.0 * v->half_h / v->height) * (2.0 * v->half_h / v->height);
+	for (int x = 0; x < w; x++) {
+		const struct surf *c = &s[K * x];
+		uint64_t key = r->o.seed * 0x9e3779b97f4a7c15u ^ ((uint64_t)y * (uint64_t)w + (uint64_t)x);
+		double rgba[4] = { 0, 0, 0, 1 };
+		float *o = px + 4 * (size_t)x;
+		if (c->hit) {
+			const struct surf *dx = &s[K * x + (s[K * x + 1].hit ? 1 : 3)];
+			const struct surf *dy = &s[K * x + (s[K * x + 2].hit ? 2 : 4)];
+			shade(r, c, footprint(c, dx, dy), key, rgba);
+		} else {
+			struct em_vec3 d = dir[K * x];
+			if (v->ortho) { /* the 90-degree pinhole's direction */
+				d = em_vec3_sub(org[K * x], v->eye);
+				d = em_vec3_add(d, v->fwd);
+				em_vec3_normalize(&d);
+			}
+			double cf = fabs(em_vec3_dot(d, v->fwd));
+			background(r, d, pix * cf * cf * cf, key, rgba);
+		}
+		for (int k = 0; k < 3; k++)
+			o[k] = (float)(rgba[k] * (double)r->o.scale);
+		o[3] = (float)rgba[3];
+	}
+	free(org);
+	free(s);
+	free(rays);
+	free(hits);
+	return EM_OK;
+}
+
+enum em_err em_render_image(const struct em_render *r, struct em_image *out)
+{
+	const struct em_view *v = &r->o.view;
+	enum em_err e = em_image_init(out, v->width, v->height, EM_IMAGE_MAX_TEXELS);
+	if (e != EM_OK)
+		return e;
+	int fail = 0;
+	#pragma omp parallel for schedule(dynamic, 1)
+	for (int y = 0; y < v->height; y++) {
+		int f;
+		#pragma omp atomic read
+		f = fail;
+		if (!f && render_row(r, y, em_image_at(out, 0, y)) != EM_OK) {
+			#pragma omp atomic write
+			fail = 1;
+		}
+	}
+	if (fail) {
+		em_image_release(out);
+		return EM_ERR_NOMEM;
+	}
+	return EM_OK;
+}

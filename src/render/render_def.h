@@ -1,0 +1,48 @@
+/* render_def.h: the renderer's private state, shared by render.c (the
+ * object, the camera's rays, the pixel loop) and render_shade.c (the
+ * environment-mapped materials, the proxy, the map as a distant light). */
+#ifndef ENVMAP_RENDER_DEF_H
+#define ENVMAP_RENDER_DEF_H
+
+#include "envmap/render.h"
+#include "envmap/scene.h"
+
+/* entries of the split sum's DFG over n.v, for the material's roughness */
+#define EM_RENDER_DFG_N 64
+
+struct em_render {
+	struct em_render_opts o;
+	const struct em_sampler *map;   /* not owned */
+	const struct em_bake *scene;    /* not owned */
+	const struct em_mesh *mesh;     /* not owned; NULL: the unit ball */
+	struct em_scene *bvh;           /* the mesh, moved into the unit ball */
+	struct em_vec3 mesh_centre;     /* unit-ball p = (mesh p - centre) * mesh_scale */
+	double mesh_scale;
+	struct em_sampler *level;       /* GGX: the prefiltered level; Lambert:
+					 * E / pi; NULL: the map itself */
+	double dfg[EM_RENDER_DFG_N][2]; /* GGX: scale and bias at n.v = (i + 1/2) / N */
+};
+
+/* Builds r->level and r->dfg for r->o.mat (EM_LIGHT_MAP only). */
+enum em_err em_render_shade_init(struct em_render *r);
+/* Frees r->level; NULL-safe on the fields. */
+void em_render_shade_release(struct em_render *r);
+
+/* The environment-mapped shading at scene point p (unit normal n facing
+ * the viewer, wo towards it, refl the mirror direction, fp the solid
+ * angle of refl's pixel cone) into rgb. */
+void em_render_shade_map(const struct em_render *r, struct em_vec3 p, struct em_vec3 n,
+			 struct em_vec3 wo, struct em_vec3 refl, double fp, double rgb[3]);
+
+/* The lookup direction of a ray from scene point p along d: d itself, or
+ * with the proxy, from the probe point (o.origin) to where the ray leaves
+ * the box (Lagarde and Zanuttini 2012). */
+struct em_vec3 em_render_parallax(const struct em_render *r, struct em_vec3 p,
+				  struct em_vec3 d);
+
+/* em_truth_radiance_fn over the map as a distant light (ctx: the
+ * renderer), bilinear at full resolution, through the proxy if any. */
+void em_render_map_radiance(const void *ctx, struct em_vec3 org, struct em_vec3 dir,
+			    uint64_t key, uint32_t index, uint32_t dim0, double L[3]);
+
+#endif

@@ -1,0 +1,173 @@
+/* render_shade.c: the environment-mapped materials (the split sum):
+ * mirror, the map along the reflection over its pixel's footprint; GGX,
+ * the map prefiltered at the material's roughness times the DFG terms;
+ * Lambert, the prefiltered irradiance E / pi. And the box proxy. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "envmap/dfg.h"
+#include "envmap/prefilter.h"
+#include "envmap/resample.h"
+#include "render_def.h"
+
+/* the irradiance is smooth: a small cube holds it (bilinear between) */
+#define LAMBERT_FACE 32
+
+int em_render_ggx_face(double r, int in_face)
+{
+	/* the lobe's width is about alpha radians; a face texel spans about
+	 * (pi / 2) / face: some 2 texels across the lobe */
+	double alpha = r * r, want = alpha > 0.0 ? EM_PI / alpha : 1e9;
+	int face = 8;
+	while (face < 256 && face < want)
+		face *= 2;
+	if (face > in_face)
+		face = in_face;
+	return face < 1 ? 1 : face;
+}
+
+/* s resampled (area filter) into a cube of face `face`, as a sampler
+ * (with its pyramid when mips). */
+static enum em_err to_cube(const struct em_source *src, int face, bool mips,
+			   struct em_sampler **out)
+{
+	struct em_layout_geom g;
+	struct em_resample_opts ro;
+	struct em_image img = { 0, 0, NULL };
+	enum em_err e = em_layout_geom_init(&g, EM_LAYOUT_FACES, face);
+	em_resample_opts_init(&ro);
+	if (e == EM_OK)
+		e = em_resample(src, &g, &ro, &img);
+	if (e == EM_OK)
+		e = em_sampler_create(out, &img, &g, mips);
+	em_image_release(&img);
+	return e;
+}
+
+/* One prefiltered cube (GGX at roughness or Lambert) of face `face` from
+ * a base of face `base_face`, as a bilinear sampler. The base is made
+ * from the map first brought down to its size: the base's own work (its
+ * index of the input's texels, its peaks) then scales with the level, not
+ * with the input (a 2048 x 1024 HDRI costs it 0.7 s at full size). */
+static enum em_err prefiltered(struct em_render *r, enum em_brdf brdf, int face,
+			       int base_face)
+{
+	struct em_prefilter_base *b = NULL;
+	struct em_prefilter *pf = NULL;
+	struct em_prefilter_opts po;
+	struct em_image_source ictx;
+	struct em_source src;
+	struct em_sampler *small = NULL;
+	em_source_image(&src, &ictx, r->map, EM_FILTER_AREA);
+	enum em_err e = to_cube(&src, base_face, true, &small);
+	if (e == EM_OK)
+		e = em_prefilter_base_create(&b, small, base_face);
+	em_sampler_free(small);
+	em_prefilter_opts_init(&po);
+	po.brdf = brdf;
+	po.roughness = r->o.mat.roughness;
+	po.face = face;
+	if (e == EM_OK)
+		e = em_prefilter_create(&pf, b, &po);
+	if (e == EM_OK) {
+		em_prefilter_source(&src, pf);
+		e = to_cube(&src, face, false, &r->level);
+	}
+	em_prefilter_free(pf);
+	em_prefilter_base_free(b);
+	return e;
+}
+
+enum em_err em_render_shade_init(struct em_render *r)
+{
+	const struct em_mat *m = &r->o.mat;
+	int in_face = em_layout_face_size(em_sampler_geom(r->map));
+	if (m->kind == EM_MAT_LAMBERT) {
+		int base = in_face < 2 * LAMBERT_FACE ? in_face : 2 * LAMBERT_FACE;
+		return prefiltered(r, EM_BRDF_LAMBERT, LAMBERT_FACE, base);
+	}
+	if (m->kind != EM_MAT_GGX)
+		return EM_OK;
+	for (int i = 0; i < EM_RENDER_DFG_N; i++)
+		em_dfg((i + 0.5) / EM_RENDER_DFG_N, m->roughness, false, EM_DFG_SAMPLES,
+		       r->dfg[i]);
+	if (m->roughness == 0.0)
+		return EM_OK; /* a polished ball: the map itself, as the mirror */
+	int face = r->o.face > 0 ? r->o.face : em_render_ggx_face(m->roughness, in_face);
+	int base = 2 * face < in_face ? 2 * face : in_face;
+	return prefiltered(r, EM_BRDF_GGX, face, base);
+}
+
+void em_render_shade_release(struct em_render *r)
+{
+	em_sampler_free(r->level);
+	r->level = NULL;
+}
+
+/* Where the ray p + t d (p inside) leaves the box, from the probe. */
+struct em_vec3 em_render_parallax(const struct em_render *r, struct em_vec3 p,
+				  struct em_vec3 d)
+{
+	if (!r->o.proxy)
+		return d;
+	const double pc[3] = { p.x, p.y, p.z }, dc[3] = { d.x, d.y, d.z };
+	double t = INFINITY;
+	for (int k = 0; k < 3; k++) {
+		if (pc[k] < r->o.box_min[k] || pc[k] > r->o.box_max[k])
+			return d; /* outside the proxy: nothing to correct */
+		if (dc[k] != 0.0) {
+			double tk = ((dc[k] > 0.0 ? r->o.box_max[k] : r->o.box_min[k]) - pc[k]) / dc[k];
+			t = tk < t ? tk : t;
+		}
+	}
+	struct em_vec3 q = em_vec3_sub(em_vec3_add(p, em_vec3_scale(d, t)), r->o.origin);
+	return em_vec3_normalize(&q) ? q : d;
+}
+
+static void lookup(const struct em_sampler *s, enum em_filter f, struct em_vec3 d,
+		   double fp, double rgb[3])
+{
+	float c[4];
+	em_sampler_sample(s, f, d, fp, c);
+	for (int k = 0; k < 3; k++)
+		rgb[k] = (double)c[k];
+}
+
+void em_render_shade_map(const struct em_render *r, struct em_vec3 p, struct em_vec3 n,
+			 struct em_vec3 wo, struct em_vec3 refl, double fp, double rgb[3])
+{
+	const struct em_mat *m = &r->o.mat;
+	double k[3] = { m->color[0], m->color[1], m->color[2] };
+	if (m->kind == EM_MAT_LAMBERT) {
+		lookup(r->level, EM_FILTER_BILINEAR, em_render_parallax(r, p, n), 0.0, rgb);
+	} else if (m->kind == EM_MAT_GGX) {
+		struct em_vec3 d = em_render_parallax(r, p, refl);
+		if (r->level)
+			lookup(r->level, EM_FILTER_BILINEAR, d, 0.0, rgb);
+		else
+			lookup(r->map, EM_FILTER_AREA, d, fp, rgb);
+		/* Er = f0 x + y, x and y linear in n.v between the entries */
+		double u = fmin(fmax(em_vec3_dot(n, wo), 0.0), 1.0) * EM_RENDER_DFG_N - 0.5;
+		int i = (int)floor(u);
+		double w = u - i;
+		int i0 = i < 0 ? 0 : i, i1 = i + 1 > EM_RENDER_DFG_N - 1 ? EM_RENDER_DFG_N - 1 : i + 1;
+		double x = r->dfg[i0][0] + w * (r->dfg[i1][0] - r->dfg[i0][0]);
+		double y = r->dfg[i0][1] + w * (r->dfg[i1][1] - r->dfg[i0][1]);
+		for (int c = 0; c < 3; c++)
+			k[c] = m->color[c] * x + y;
+	} else {
+		lookup(r->map, EM_FILTER_AREA, em_render_parallax(r, p, refl), fp, rgb);
+	}
+	for (int c = 0; c < 3; c++)
+		rgb[c] *= k[c];
+}
+
+void em_render_map_radiance(const void *ctx, struct em_vec3 org, struct em_vec3 dir,
+			    uint64_t key, uint32_t index, uint32_t dim0, double L[3])
+{
+	const struct em_render *r = ctx;
+	(void)key;
+	(void)index;
+	(void)dim0;
+	lookup(r->map, EM_FILTER_BILINEAR, em_render_parallax(r, org, dir), 0.0, L);
+}
