@@ -10,8 +10,10 @@
 #include "envmap/resample.h"
 #include "render_def.h"
 
-/* the irradiance is smooth: a small cube holds it (bilinear between) */
-#define LAMBERT_FACE 32
+/* the irradiance is smooth: a small cube holds it, bilinear between its
+ * texels (city_128x64_dwab.exr against the brute force, face 32: 1.26%
+ * worst, 64: 0.51%) */
+#define LAMBERT_FACE 64
 
 int em_render_ggx_face(double r, int in_face)
 {
@@ -45,10 +47,13 @@ static enum em_err to_cube(const struct em_source *src, int face, bool mips,
 }
 
 /* One prefiltered cube (GGX at roughness or Lambert) of face `face` from
- * a base of face `base_face`, as a bilinear sampler. The base is made
+ * a base of face `base_face`, as a bilinear sampler. GGX's base is made
  * from the map first brought down to its size: the base's own work (its
  * index of the input's texels, its peaks) then scales with the level, not
- * with the input (a 2048 x 1024 HDRI costs it 0.7 s at full size). */
+ * with the input (a 2048 x 1024 HDRI costs it 0.7 s at full size). Not
+ * Lambert's: the area filter's cube loses some 0.5% of a sun's energy
+ * (city_128x64_dwab.exr: 0.58% mean error against the brute force, 0.06%
+ * from the map itself), which a diffuse ball shows whole. */
 static enum em_err prefiltered(struct em_render *r, enum em_brdf brdf, int face,
 			       int base_face)
 {
@@ -59,9 +64,9 @@ static enum em_err prefiltered(struct em_render *r, enum em_brdf brdf, int face,
 	struct em_source src;
 	struct em_sampler *small = NULL;
 	em_source_image(&src, &ictx, r->map, EM_FILTER_AREA);
-	enum em_err e = to_cube(&src, base_face, true, &small);
+	enum em_err e = brdf == EM_BRDF_GGX ? to_cube(&src, base_face, true, &small) : EM_OK;
 	if (e == EM_OK)
-		e = em_prefilter_base_create(&b, small, base_face);
+		e = em_prefilter_base_create(&b, small ? small : r->map, base_face);
 	em_sampler_free(small);
 	em_prefilter_opts_init(&po);
 	po.brdf = brdf;
