@@ -60,13 +60,13 @@ const struct cli_command cli_cmd_render = {
 	.usage = "MAP -o OUT [--material M] [--camera C] [--view Y,P[,D]] [options]\n"
 		 "MAP... -o OUT.png --sheet [options]\n"
 		 "[MAP] -o OUT --truth SCENE.obj --origin X,Y,Z [--radius R] [options]",
-	.about = "Render an environment map ({formats}, any layout: --from, else as\n"
-		 "convert finds it) on the unit ball or a mesh, seen through a camera:\n"
-		 "mirror, GGX (the prefiltered map times the split-sum DFG) or Lambert\n"
-		 "(the irradiance E/pi). The default camera looks along -Z from +Z, so\n"
-		 "ortho with a mirror is the sphere map. --reference shades by Monte\n"
-		 "Carlo over the map, --truth ray-traces SCENE around the object, for\n"
-		 "envmap diff against either.",
+	.about = "Render an environment map ({formats}; any\n"
+		 "layout: --from, else as convert finds it) on the unit ball or a mesh,\n"
+		 "seen through a camera: mirror, GGX (the prefiltered map times the\n"
+		 "split-sum DFG) or Lambert (the irradiance E/pi). The default camera looks\n"
+		 "along -Z from +Z, so ortho with a mirror is the sphere map. --reference\n"
+		 "shades by Monte Carlo over the map, --truth ray-traces SCENE around the\n"
+		 "object, for envmap diff against either.",
 	.opts = render_opts,
 	.run = run,
 };
