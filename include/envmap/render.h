@@ -95,8 +95,9 @@ struct em_render_opts {
 				        * point being origin */
 	int spp;                /* reference and truth: samples a pixel (64) */
 	uint64_t seed;          /* of the pixels' sequences (1) */
-	int face;               /* GGX: the prefiltered level's face edge; 0:
-				 * by roughness (em_render_ggx_face) */
+	int face;               /* the prefiltered level's face edge; 0: GGX's
+				 * by roughness (em_render_ggx_face),
+				 * Lambert's 64 */
 };
 
 /* Defaults as noted; view of em_camera_init at 512 x 512. */
@@ -137,8 +138,11 @@ enum em_err em_render_image(const struct em_render *r, struct em_image *out);
 extern const char *const em_preview_labels[EM_PREVIEW_TILES];
 
 /* The tiles of map (with its pyramid): the four balls through o's view,
- * background and scale (its material and light replaced, albedo kept)
- * and the map as an hcross as high as a ball, each display-referred:
+ * background and scale (its material and light replaced, albedo kept;
+ * read from the map brought down to a cube as fine as a ball shows, its
+ * face half the ball's height, the sphere map's equivalent; the Lambert
+ * ball's irradiance at face 32) and the map as an hcross as high as a
+ * ball, each display-referred:
  * radiance times o->scale through tone curve t (alpha kept), as
  * sheet.h's tiles are. tiles[k] allocated here (em_image_release each,
  * also after a failure). EM_ERR_NOMEM, EM_ERR_RANGE. */

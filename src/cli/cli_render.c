@@ -274,18 +274,31 @@ static int run_sheet(struct render *r)
 		em_error("%s", em_err_str(EM_ERR_NOMEM));
 		rc = EM_EXIT_FAIL;
 	}
-	for (int i = 0; i < rows && rc == EM_EXIT_OK; i++) {
+	/* a map per thread, each single-threaded inside (OpenMP does not
+	 * nest): a map's many small steps would each wait for the others'
+	 * threads */
+	#pragma omp parallel for schedule(dynamic, 1) if (rc == EM_EXIT_OK)
+	for (int i = 0; i < rows; i++) {
+		int f;
+		#pragma omp atomic read
+		f = rc;
+		if (f)
+			continue;
 		struct cli_map m = { .quiet = r->out.quiet };
-		rc = cli_map_load(&m, r->maps[i], r->from, &r->rd, true);
-		if (rc)
-			break;
-		enum em_err e = em_render_preview(m.sampler, &r->ro, r->out.wo.tonemap,
-						  img + (size_t)i * cols);
-		cli_map_release(&m);
-		if (e != EM_OK) {
+		enum em_err e = EM_OK;
+		if ((f = cli_map_load(&m, r->maps[i], r->from, &r->rd, true)) == EM_EXIT_OK &&
+		    (e = em_render_preview(m.sampler, &r->ro, r->out.wo.tonemap,
+					   img + (size_t)i * cols)) != EM_OK) {
 			em_error("'%s': %s", r->maps[i], em_err_str(e));
-			rc = EM_EXIT_FAIL;
+			f = EM_EXIT_FAIL;
 		}
+		cli_map_release(&m);
+		if (f) {
+			#pragma omp atomic write
+			rc = f;
+		}
+	}
+	for (int i = 0; i < rows && rc == EM_EXIT_OK; i++) {
 		const char *slash = strrchr(r->maps[i], '/');
 		names[i] = slash ? slash + 1 : r->maps[i];
 		for (int k = 0; k < cols; k++)

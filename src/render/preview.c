@@ -2,8 +2,8 @@
  * shows (mirror, two glossy, diffuse) and the map itself as a cross. */
 #include <string.h>
 
-#include "envmap/render.h"
 #include "envmap/resample.h"
+#include "render_def.h"
 
 const char *const em_preview_labels[EM_PREVIEW_TILES] = {
 	"mirror", "ggx 0.25", "ggx 0.5", "lambert", "hcross",
@@ -31,23 +31,38 @@ static enum em_err cross(const struct em_sampler *map, const struct em_render_op
 	return em_resample(&src, &g, &ro, out);
 }
 
+/* A small ball's irradiance: face 32 is within 1.3% of the brute force,
+ * a quarter of the default's work (test_render.c measures both). */
+#define PREVIEW_LAMBERT_FACE 32
+
 enum em_err em_render_preview(const struct em_sampler *map,
 			      const struct em_render_opts *o, enum em_tonemap t,
 			      struct em_image tiles[EM_PREVIEW_TILES])
 {
-	enum em_err e = EM_OK;
 	memset(tiles, 0, EM_PREVIEW_TILES * sizeof *tiles);
+	/* every ball reads one cube as fine as the balls show, made once */
+	struct em_sampler *cube = NULL;
+	struct em_image_source ictx;
+	struct em_source src;
+	int face = o->view.height / 2 > 8 ? o->view.height / 2 : 8;
+	enum em_err e = EM_OK;
+	if (face < em_layout_face_size(em_sampler_geom(map))) {
+		em_source_image(&src, &ictx, map, EM_FILTER_AREA);
+		e = em_render_cube(&src, face, true, &cube);
+	}
 	for (int k = 0; k < EM_PREVIEW_TILES - 1 && e == EM_OK; k++) {
 		struct em_render_opts ok = *o;
 		struct em_render *r = NULL;
 		em_mat_parse(materials[k], &ok.mat);
 		memcpy(ok.mat.color, o->mat.color, sizeof ok.mat.color);
 		ok.light = EM_LIGHT_MAP;
-		e = em_render_create(&r, &ok, map, NULL, NULL);
+		ok.face = ok.mat.kind == EM_MAT_LAMBERT ? PREVIEW_LAMBERT_FACE : 0;
+		e = em_render_create(&r, &ok, cube ? cube : map, NULL, NULL);
 		if (e == EM_OK)
 			e = em_render_image(r, &tiles[k]);
 		em_render_free(r);
 	}
+	em_sampler_free(cube);
 	if (e == EM_OK)
 		e = cross(map, o, &tiles[EM_PREVIEW_TILES - 1]);
 	for (int k = 0; k < EM_PREVIEW_TILES && e == EM_OK; k++)

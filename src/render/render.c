@@ -177,30 +177,23 @@ static double footprint(const struct surf *c, const struct surf *dx, const struc
 	return fmin(fp, 4.0 * EM_PI);
 }
 
-/* The background along primary ray k's direction d (pixel solid angle
- * pix). ortho's parallel rays would all see one texel: its backdrop is
- * the pinhole at the origin of the same frame, a 90-degree vertical field
- * of view (the window's half height is 1). */
+/* The background along primary ray direction d (pixel solid angle pix):
+ * a tap of the map, or rgba directly (none, a colour, the scene). */
 static void background(const struct em_render *r, struct em_vec3 d, double pix,
-		       uint64_t key, double rgba[4])
+		       uint64_t key, struct em_render_tap *tap, double rgba[4])
 {
 	rgba[3] = r->o.bg == EM_BG_NONE ? 0.0 : 1.0;
 	if (r->o.bg != EM_BG_MAP) {
 		for (int c = 0; c < 3; c++)
 			rgba[c] = r->o.bg == EM_BG_COLOR ? (double)r->o.bg_rgb[c] : 0.0;
-		return;
-	}
-	if (r->o.light == EM_LIGHT_SCENE) {
+	} else if (r->o.light == EM_LIGHT_SCENE) {
 		struct em_vec3 o = r->o.origin;
 		if (!r->o.view.ortho)
 			o = em_vec3_add(o, em_vec3_scale(r->o.view.eye, r->o.radius));
 		em_bake_trace(r->scene, o, d, key, 0, 0, rgba);
-		return;
+	} else {
+		*tap = (struct em_render_tap){ r->map, EM_FILTER_AREA, d, (float)pix, { 1, 1, 1 } };
 	}
-	float c[4];
-	em_sampler_sample(r->map, EM_FILTER_AREA, d, pix, c);
-	for (int k = 0; k < 3; k++)
-		rgba[k] = (double)c[k];
 }
 
 static void scene_radiance(const void *ctx, struct em_vec3 org, struct em_vec3 dir,
@@ -209,76 +202,150 @@ static void scene_radiance(const void *ctx, struct em_vec3 org, struct em_vec3 d
 	em_bake_trace(ctx, org, dir, key, index, dim0, L);
 }
 
+/* The object's shading at s: a tap of the environment-mapped materials,
+ * or the Monte Carlo's rgb directly. */
 static void shade(const struct em_render *r, const struct surf *s, double fp, uint64_t key,
-		  double rgb[3])
+		  struct em_render_tap *tap, double rgb[3])
 {
 	struct em_vec3 p = em_vec3_add(r->o.origin, em_vec3_scale(s->p, r->o.radius));
-	struct em_vec3 wo = s->wo;
 	if (r->o.light == EM_LIGHT_MAP)
-		em_render_shade_map(r, p, s->n, wo, s->refl, fp, rgb);
+		em_render_shade_map(r, p, s->n, s->wo, s->refl, fp, tap);
 	else if (r->o.light == EM_LIGHT_REFERENCE)
-		em_truth_shade(&r->o.mat, em_render_map_radiance, r, p, s->n, wo, key, 0,
+		em_truth_shade(&r->o.mat, em_render_map_radiance, r, p, s->n, s->wo, key, 0,
 			       (uint32_t)r->o.spp, 0, rgb);
 	else
-		em_truth_shade(&r->o.mat, scene_radiance, r->scene, p, s->n, wo, key, 0,
+		em_truth_shade(&r->o.mat, scene_radiance, r->scene, p, s->n, s->wo, key, 0,
 			       (uint32_t)r->o.spp, 0, rgb);
 }
 
-/* Row y into px: each pixel's ray and its four neighbours' (right, down,
- * left, up: at the silhouette, where one side misses, the other). */
+/* A row's buffers. */
+struct row {
+	struct em_vec3 *org, *dir; /* K per pixel */
+	struct surf *s;
+	struct em_ray *rays;       /* meshes only */
+	struct em_hit *hits;
+	struct em_render_tap *tap; /* one per pixel */
+	double *rgba;
+	struct em_vec3 *td;        /* the taps of one sampler, gathered */
+	float *tfp, *trgba;
+	int *ti;
+};
+
+static void row_free(struct row *b)
+{
+	free(b->org);
+	free(b->s);
+	free(b->rays);
+	free(b->hits);
+	free(b->tap);
+	free(b->rgba);
+	free(b->td);
+	free(b->tfp);
+	free(b->trgba);
+	free(b->ti);
+}
+
+static bool row_alloc(struct row *b, int w, int k, bool mesh)
+{
+	size_t n = (size_t)w * (size_t)k;
+	memset(b, 0, sizeof *b);
+	b->org = malloc(2 * n * sizeof *b->org);
+	b->s = malloc(n * sizeof *b->s);
+	b->rays = mesh ? malloc(n * sizeof *b->rays) : NULL;
+	b->hits = mesh ? malloc(n * sizeof *b->hits) : NULL;
+	b->tap = malloc((size_t)w * sizeof *b->tap);
+	b->rgba = malloc(4 * (size_t)w * sizeof *b->rgba);
+	b->td = malloc((size_t)w * sizeof *b->td);
+	b->tfp = malloc((size_t)w * sizeof *b->tfp);
+	b->trgba = malloc(4 * (size_t)w * sizeof *b->trgba);
+	b->ti = malloc((size_t)w * sizeof *b->ti);
+	b->dir = b->org ? b->org + n : NULL;
+	if (!b->org || !b->s || (mesh && (!b->rays || !b->hits)) || !b->tap || !b->rgba ||
+	    !b->td || !b->tfp || !b->trgba || !b->ti) {
+		row_free(b);
+		return false;
+	}
+	return true;
+}
+
+/* The row's taps, a sampler and filter at a time, into rgba. */
+static void read_taps(struct row *b, int w)
+{
+	for (int x0 = 0; x0 < w; x0++) {
+		const struct em_sampler *s = b->tap[x0].s;
+		enum em_filter f = b->tap[x0].f;
+		if (!s)
+			continue;
+		int n = 0;
+		for (int x = x0; x < w; x++)
+			if (b->tap[x].s == s && b->tap[x].f == f) {
+				b->td[n] = b->tap[x].d;
+				b->tfp[n] = b->tap[x].fp;
+				b->ti[n++] = x;
+			}
+		em_sampler_sample_n(s, f, n, b->td, b->tfp, b->trgba, NULL);
+		for (int i = 0; i < n; i++) {
+			struct em_render_tap *t = &b->tap[b->ti[i]];
+			for (int c = 0; c < 3; c++)
+				b->rgba[4 * b->ti[i] + c] = (double)b->trgba[4 * i + c] * t->k[c];
+			t->s = NULL;
+		}
+	}
+}
+
+/* Whether the shading reads the map over a footprint (mirror, polished
+ * GGX): then the neighbours' rays are traced too. */
+static bool needs_footprint(const struct em_render *r)
+{
+	return r->o.light == EM_LIGHT_MAP && !r->level && r->o.mat.kind != EM_MAT_LAMBERT;
+}
+
+/* Row y into px: each pixel's ray and, for a footprint, its four
+ * neighbours' (right, down, left, up: at the silhouette, where one side
+ * misses, the other). */
 static enum em_err render_row(const struct em_render *r, int y, float *px)
 {
+	static const double ox[5] = { 0, 1, 0, -1, 0 }, oy[5] = { 0, 0, 1, 0, -1 };
 	const struct em_view *v = &r->o.view;
-	enum { K = 5 };
-	static const double ox[K] = { 0, 1, 0, -1, 0 }, oy[K] = { 0, 0, 1, 0, -1 };
-	int w = v->width, n = K * w;
-	struct em_vec3 *org = malloc((size_t)n * 2 * sizeof *org);
-	struct surf *s = malloc((size_t)n * sizeof *s);
-	struct em_ray *rays = r->bvh ? malloc((size_t)n * sizeof *rays) : NULL;
-	struct em_hit *hits = r->bvh ? malloc((size_t)n * sizeof *hits) : NULL;
-	if (!org || !s || (r->bvh && (!rays || !hits))) {
-		free(org);
-		free(s);
-		free(rays);
-		free(hits);
+	int w = v->width, K = needs_footprint(r) ? 5 : 1;
+	struct row b;
+	if (!row_alloc(&b, w, K, r->bvh != NULL))
 		return EM_ERR_NOMEM;
-	}
-	struct em_vec3 *dir = org + n;
 	for (int x = 0; x < w; x++)
 		for (int k = 0; k < K; k++)
-			em_view_ray(v, x + 0.5 + ox[k], y + 0.5 + oy[k], &org[K * x + k],
-				    &dir[K * x + k]);
-	trace(r, n, org, dir, s, rays, hits);
+			em_view_ray(v, x + 0.5 + ox[k], y + 0.5 + oy[k], &b.org[K * x + k],
+				    &b.dir[K * x + k]);
+	trace(r, K * w, b.org, b.dir, b.s, b.rays, b.hits);
 	/* a pixel's solid angle on the axis (ortho's backdrop too: half
 	 * height 1, the 90-degree pinhole) */
 	double pix = (2.0 * v->half_h / v->height) * (2.0 * v->half_h / v->height);
 	for (int x = 0; x < w; x++) {
-		const struct surf *c = &s[K * x];
+		const struct surf *c = &b.s[K * x];
 		uint64_t key = r->o.seed * 0x9e3779b97f4a7c15u ^ ((uint64_t)y * (uint64_t)w + (uint64_t)x);
-		double rgba[4] = { 0, 0, 0, 1 };
-		float *o = px + 4 * (size_t)x;
+		double *rgba = b.rgba + 4 * x;
+		rgba[0] = rgba[1] = rgba[2] = 0.0;
+		rgba[3] = 1.0;
+		b.tap[x].s = NULL;
 		if (c->hit) {
-			const struct surf *dx = &s[K * x + (s[K * x + 1].hit ? 1 : 3)];
-			const struct surf *dy = &s[K * x + (s[K * x + 2].hit ? 2 : 4)];
-			shade(r, c, footprint(c, dx, dy), key, rgba);
+			double fp = 0.0;
+			if (K > 1)
+				fp = footprint(c, &b.s[K * x + (b.s[K * x + 1].hit ? 1 : 3)],
+					       &b.s[K * x + (b.s[K * x + 2].hit ? 2 : 4)]);
+			shade(r, c, fp, key, &b.tap[x], rgba);
 		} else {
-			struct em_vec3 d = dir[K * x];
+			struct em_vec3 d = b.dir[K * x];
 			if (v->ortho) { /* the 90-degree pinhole's direction */
-				d = em_vec3_sub(org[K * x], v->eye);
-				d = em_vec3_add(d, v->fwd);
+				d = em_vec3_add(em_vec3_sub(b.org[K * x], v->eye), v->fwd);
 				em_vec3_normalize(&d);
 			}
 			double cf = fabs(em_vec3_dot(d, v->fwd));
-			background(r, d, pix * cf * cf * cf, key, rgba);
+			background(r, d, pix * cf * cf * cf, key, &b.tap[x], rgba);
 		}
-		for (int k = 0; k < 3; k++)
-			o[k] = (float)(rgba[k] * (double)r->o.scale);
-		o[3] = (float)rgba[3];
 	}
-	free(org);
-	free(s);
-	free(rays);
-	free(hits);
+	read_taps(&b, w);
+	for (int x = 0; x < 4 * w; x++)
+		px[x] = (float)(b.rgba[x] * (x % 4 == 3 ? 1.0 : (double)r->o.scale));
+	row_free(&b);
 	return EM_OK;
 }
 

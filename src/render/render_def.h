@@ -23,16 +23,34 @@ struct em_render {
 	double dfg[EM_RENDER_DFG_N][2]; /* GGX: scale and bias at n.v = (i + 1/2) / N */
 };
 
+/* src resampled (area filter) into a cube of face `face` (the faces
+ * layout), as a sampler, with its pyramid when mips. */
+enum em_err em_render_cube(const struct em_source *src, int face, bool mips,
+			   struct em_sampler **out);
+
 /* Builds r->level and r->dfg for r->o.mat (EM_LIGHT_MAP only). */
 enum em_err em_render_shade_init(struct em_render *r);
 /* Frees r->level; NULL-safe on the fields. */
 void em_render_shade_release(struct em_render *r);
 
+/* What the environment-mapped shading reads for a pixel: one lookup of
+ * sampler s (filter f) along d over footprint fp, times k; s NULL: none.
+ * The pixel loop gathers a row's taps and reads each sampler's at once
+ * (em_sampler_sample_n fetches their texels ahead). */
+struct em_render_tap {
+	const struct em_sampler *s;
+	enum em_filter f;
+	struct em_vec3 d;
+	float fp;
+	double k[3];
+};
+
 /* The environment-mapped shading at scene point p (unit normal n facing
  * the viewer, wo towards it, refl the mirror direction, fp the solid
- * angle of refl's pixel cone) into rgb. */
+ * angle of refl's pixel cone), as a tap. */
 void em_render_shade_map(const struct em_render *r, struct em_vec3 p, struct em_vec3 n,
-			 struct em_vec3 wo, struct em_vec3 refl, double fp, double rgb[3]);
+			 struct em_vec3 wo, struct em_vec3 refl, double fp,
+			 struct em_render_tap *tap);
 
 /* The lookup direction of a ray from scene point p along d: d itself, or
  * with the proxy, from the probe point (o.origin) to where the ray leaves

@@ -10,10 +10,14 @@
 #include "envmap/resample.h"
 #include "render_def.h"
 
-/* the irradiance is smooth: a small cube holds it, bilinear between its
+/* The irradiance is smooth: a small cube holds it, bilinear between its
  * texels (city_128x64_dwab.exr against the brute force, face 32: 1.26%
- * worst, 64: 0.51%) */
+ * worst, 64: 0.51%). Its base: the map at face 128 at most (a 2048 x
+ * 1024 HDRI's irradiance from it is 69 dB from the one from the map
+ * itself; an area-filtered cube of the map's own resolution loses some
+ * 0.5% of a sun's energy: city_128x64_dwab.exr, 0.58% mean error). */
 #define LAMBERT_FACE 64
+#define LAMBERT_BASE 128
 
 int em_render_ggx_face(double r, int in_face)
 {
@@ -28,9 +32,7 @@ int em_render_ggx_face(double r, int in_face)
 	return face < 1 ? 1 : face;
 }
 
-/* s resampled (area filter) into a cube of face `face`, as a sampler
- * (with its pyramid when mips). */
-static enum em_err to_cube(const struct em_source *src, int face, bool mips,
+enum em_err em_render_cube(const struct em_source *src, int face, bool mips,
 			   struct em_sampler **out)
 {
 	struct em_layout_geom g;
@@ -47,13 +49,11 @@ static enum em_err to_cube(const struct em_source *src, int face, bool mips,
 }
 
 /* One prefiltered cube (GGX at roughness or Lambert) of face `face` from
- * a base of face `base_face`, as a bilinear sampler. GGX's base is made
- * from the map first brought down to its size: the base's own work (its
- * index of the input's texels, its peaks) then scales with the level, not
- * with the input (a 2048 x 1024 HDRI costs it 0.7 s at full size). Not
- * Lambert's: the area filter's cube loses some 0.5% of a sun's energy
- * (city_128x64_dwab.exr: 0.58% mean error against the brute force, 0.06%
- * from the map itself), which a diffuse ball shows whole. */
+ * a base of face `base_face`, as a bilinear sampler. A map finer than the
+ * base is first brought down to its size (the area filter): the base's
+ * own work (its index of the input's texels, its peaks) then scales with
+ * the level, not with the input (a 2048 x 1024 HDRI costs it 1.1 s at
+ * full size, 0.05 s at face 128). */
 static enum em_err prefiltered(struct em_render *r, enum em_brdf brdf, int face,
 			       int base_face)
 {
@@ -64,7 +64,8 @@ static enum em_err prefiltered(struct em_render *r, enum em_brdf brdf, int face,
 	struct em_source src;
 	struct em_sampler *small = NULL;
 	em_source_image(&src, &ictx, r->map, EM_FILTER_AREA);
-	enum em_err e = brdf == EM_BRDF_GGX ? to_cube(&src, base_face, true, &small) : EM_OK;
+	bool finer = base_face < em_layout_face_size(em_sampler_geom(r->map));
+	enum em_err e = finer ? em_render_cube(&src, base_face, true, &small) : EM_OK;
 	if (e == EM_OK)
 		e = em_prefilter_base_create(&b, small ? small : r->map, base_face);
 	em_sampler_free(small);
@@ -76,7 +77,7 @@ static enum em_err prefiltered(struct em_render *r, enum em_brdf brdf, int face,
 		e = em_prefilter_create(&pf, b, &po);
 	if (e == EM_OK) {
 		em_prefilter_source(&src, pf);
-		e = to_cube(&src, face, false, &r->level);
+		e = em_render_cube(&src, face, false, &r->level);
 	}
 	em_prefilter_free(pf);
 	em_prefilter_base_free(b);
@@ -88,8 +89,9 @@ enum em_err em_render_shade_init(struct em_render *r)
 	const struct em_mat *m = &r->o.mat;
 	int in_face = em_layout_face_size(em_sampler_geom(r->map));
 	if (m->kind == EM_MAT_LAMBERT) {
-		int base = in_face < 2 * LAMBERT_FACE ? in_face : 2 * LAMBERT_FACE;
-		return prefiltered(r, EM_BRDF_LAMBERT, LAMBERT_FACE, base);
+		int face = r->o.face > 0 ? r->o.face : LAMBERT_FACE;
+		return prefiltered(r, EM_BRDF_LAMBERT, face, in_face < LAMBERT_BASE ? in_face
+										 : LAMBERT_BASE);
 	}
 	if (m->kind != EM_MAT_GGX)
 		return EM_OK;
@@ -129,28 +131,22 @@ struct em_vec3 em_render_parallax(const struct em_render *r, struct em_vec3 p,
 	return em_vec3_normalize(&q) ? q : d;
 }
 
-static void lookup(const struct em_sampler *s, enum em_filter f, struct em_vec3 d,
-		   double fp, double rgb[3])
-{
-	float c[4];
-	em_sampler_sample(s, f, d, fp, c);
-	for (int k = 0; k < 3; k++)
-		rgb[k] = (double)c[k];
-}
-
 void em_render_shade_map(const struct em_render *r, struct em_vec3 p, struct em_vec3 n,
-			 struct em_vec3 wo, struct em_vec3 refl, double fp, double rgb[3])
+			 struct em_vec3 wo, struct em_vec3 refl, double fp,
+			 struct em_render_tap *tap)
 {
 	const struct em_mat *m = &r->o.mat;
-	double k[3] = { m->color[0], m->color[1], m->color[2] };
+	*tap = (struct em_render_tap){ r->map, EM_FILTER_AREA, em_render_parallax(r, p, refl),
+				       (float)fp, { m->color[0], m->color[1], m->color[2] } };
 	if (m->kind == EM_MAT_LAMBERT) {
-		lookup(r->level, EM_FILTER_BILINEAR, em_render_parallax(r, p, n), 0.0, rgb);
+		tap->s = r->level;
+		tap->f = EM_FILTER_BILINEAR;
+		tap->d = em_render_parallax(r, p, n);
 	} else if (m->kind == EM_MAT_GGX) {
-		struct em_vec3 d = em_render_parallax(r, p, refl);
-		if (r->level)
-			lookup(r->level, EM_FILTER_BILINEAR, d, 0.0, rgb);
-		else
-			lookup(r->map, EM_FILTER_AREA, d, fp, rgb);
+		if (r->level) {
+			tap->s = r->level;
+			tap->f = EM_FILTER_BILINEAR;
+		}
 		/* Er = f0 x + y, x and y linear in n.v between the entries */
 		double u = fmin(fmax(em_vec3_dot(n, wo), 0.0), 1.0) * EM_RENDER_DFG_N - 0.5;
 		int i = (int)floor(u);
@@ -159,12 +155,8 @@ void em_render_shade_map(const struct em_render *r, struct em_vec3 p, struct em_
 		double x = r->dfg[i0][0] + w * (r->dfg[i1][0] - r->dfg[i0][0]);
 		double y = r->dfg[i0][1] + w * (r->dfg[i1][1] - r->dfg[i0][1]);
 		for (int c = 0; c < 3; c++)
-			k[c] = m->color[c] * x + y;
-	} else {
-		lookup(r->map, EM_FILTER_AREA, em_render_parallax(r, p, refl), fp, rgb);
+			tap->k[c] = m->color[c] * x + y;
 	}
-	for (int c = 0; c < 3; c++)
-		rgb[c] *= k[c];
 }
 
 void em_render_map_radiance(const void *ctx, struct em_vec3 org, struct em_vec3 dir,
@@ -174,5 +166,8 @@ void em_render_map_radiance(const void *ctx, struct em_vec3 org, struct em_vec3 
 	(void)key;
 	(void)index;
 	(void)dim0;
-	lookup(r->map, EM_FILTER_BILINEAR, em_render_parallax(r, org, dir), 0.0, L);
+	float c[4];
+	em_sampler_sample(r->map, EM_FILTER_BILINEAR, em_render_parallax(r, org, dir), 0.0, c);
+	for (int k = 0; k < 3; k++)
+		L[k] = (double)c[k];
 }
