@@ -31,8 +31,9 @@ static enum em_err cross(const struct em_sampler *map, const struct em_render_op
 	return em_resample(&src, &g, &ro, out);
 }
 
-/* A small ball's irradiance: face 32 is within 1.3% of the brute force,
- * a quarter of the default's work (test_render.c measures both). */
+/* A small ball's irradiance: face 32, a quarter of the default's work,
+ * 1.26% worst against the brute force where face 64 is 0.51% (on
+ * city_128x64_dwab.exr, as render_shade.c notes). */
 #define PREVIEW_LAMBERT_FACE 32
 
 enum em_err em_render_preview(const struct em_sampler *map,

@@ -143,6 +143,13 @@ void em_render_shade_map(const struct em_render *r, struct em_vec3 p, struct em_
 		tap->f = EM_FILTER_BILINEAR;
 		tap->d = em_render_parallax(r, p, n);
 	} else if (m->kind == EM_MAT_GGX) {
+		/* the lobe leans from R towards n as it widens (off-specular
+		 * peak): its dominant direction, mix(R, n, alpha) as Filament
+		 * reads its prefiltered levels */
+		double a = m->roughness * m->roughness;
+		struct em_vec3 dom = em_vec3_add(em_vec3_scale(refl, 1.0 - a), em_vec3_scale(n, a));
+		if (em_vec3_normalize(&dom))
+			tap->d = em_render_parallax(r, p, dom);
 		if (r->level) {
 			tap->s = r->level;
 			tap->f = EM_FILTER_BILINEAR;

@@ -130,7 +130,7 @@ fi
 
 # Lambert's split sum is exact (the irradiance): the Monte Carlo
 # converges to it (measured 39.1 dB at 1024 samples, the rest noise). GGX's
-# is not: what is left is the split sum's own error, around 22 dB here
+# is not: what is left is the split sum's own error, 25.5 dB here
 # (bench/render.sh reports it per roughness); 18 dB is there to catch a
 # reference that is broken rather than merely different.
 setup=
