@@ -11,10 +11,31 @@
 #ifndef ENVMAP_DFG_H
 #define ENVMAP_DFG_H
 
+#include <math.h>
 #include <stdbool.h>
 
 #include "envmap/err.h"
 #include "envmap/image.h"
+
+/* The BRDF's terms besides D (prefilter.h's em_ggx_d), the one copy of
+ * each: em_dfg integrates them, truth.h shades with them. */
+
+/* Height-correlated Smith visibility G / (4 n.l n.v) (Heitz 2014) at
+ * alpha a, for n.v = nov and n.l = nol in (0, 1]. */
+static inline double em_ggx_vis(double nov, double nol, double a)
+{
+	double a2 = a * a;
+	double gl = nov * sqrt((nol - nol * a2) * nol + a2);
+	double gv = nol * sqrt((nov - nov * a2) * nov + a2);
+	return 0.5 / (gv + gl);
+}
+
+/* Schlick's Fresnel weight Fc = (1 - v.h)^5: F = f0 (1 - Fc) + f90 Fc,
+ * f90 = 1 here. */
+static inline double em_schlick_fc(double voh)
+{
+	return pow(1.0 - voh, 5.0);
+}
 
 /* Light directions per texel by default (cmgen uses 1024); within 2e-3
  * of a brute-force quadrature (tests/test_dfg.c). */

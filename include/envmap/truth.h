@@ -31,6 +31,9 @@ typedef void (*em_truth_radiance_fn)(const void *ctx, struct em_vec3 org,
 				     struct em_vec3 dir, uint64_t key,
 				     uint32_t index, uint32_t dim0, double L[3]);
 
+/* The qmc dimensions a lambert or GGX sample draws before f's. */
+#define EM_TRUTH_DIMS 2
+
 /* Outgoing radiance towards wo (unit, from p to the viewer) at point p
  * with unit normal n (facing wo) for material m, the mean of samples
  * index0 .. index0 + spp - 1 of the sequence keyed by key, the shading
@@ -38,7 +41,12 @@ typedef void (*em_truth_radiance_fn)(const void *ctx, struct em_vec3 org,
  * to f: mirror, one ray along the reflection of -wo (spp is then only
  * the count of f's own samples); lambert, cosine-weighted directions;
  * GGX, the full microfacet BRDF (D, height-correlated Smith G, Schlick F,
- * as dfg.h integrates it) times n.l, importance-sampled. */
+ * as dfg.h integrates it) times n.l, importance-sampled by the visible
+ * normals (Heitz 2018: weights F G2 / G1, at most 1). Lambert and GGX
+ * draw EM_TRUTH_DIMS dimensions (f gets dim0 + EM_TRUTH_DIMS), the
+ * mirror none (f gets dim0). GGX seen from behind (n.wo <= 0) and spp 0
+ * give black; a GGX sample below the horizon counts as black without
+ * calling f. */
 void em_truth_shade(const struct em_mat *m, em_truth_radiance_fn f, const void *ctx,
 		    struct em_vec3 p, struct em_vec3 n, struct em_vec3 wo,
 		    uint64_t key, uint32_t index0, uint32_t spp, uint32_t dim0,

@@ -5,15 +5,6 @@
 #include "envmap/dfg.h"
 #include "envmap/prefilter.h"
 
-/* Height-correlated Smith visibility G / (4 n.l n.v) (Heitz 2014). */
-static double visibility(double nov, double nol, double a)
-{
-	double a2 = a * a;
-	double gl = nov * sqrt((nol - nol * a2) * nol + a2);
-	double gv = nol * sqrt((nov - nov * a2) * nov + a2);
-	return 0.5 / (gv + gl);
-}
-
 void em_dfg(double nov, double r, bool multiscatter, int samples, double out[2])
 {
 	double a = r * r, x = 0.0, y = 0.0;
@@ -28,8 +19,8 @@ void em_dfg(double nov, double r, bool multiscatter, int samples, double out[2])
 		if (nol <= 0.0 || voh <= 0.0)
 			continue;
 		/* f n.l / pdf(l), pdf(l) = D(h) n.h / (4 v.h), over 4 */
-		double v = visibility(nov, nol, a) * nol * voh / h.z;
-		double fc = pow(1.0 - voh, 5.0);
+		double v = em_ggx_vis(nov, nol, a) * nol * voh / h.z;
+		double fc = em_schlick_fc(voh);
 		x += v * (multiscatter ? fc : 1.0 - fc);
 		y += multiscatter ? v : v * fc;
 	}
