@@ -279,7 +279,8 @@ static void sheet_text__any_text__area_scales_inside_its_box(void **state)
 
 /* Clipped at every edge of a small image: the same texels as the text
  * drawn whole into a big one and cropped (and, under SANITIZE, no write
- * outside). Bytes outside printable ASCII are drawn as '?'. */
+ * outside). A UTF-8 character or a byte outside printable ASCII is one
+ * '?'. */
 static void sheet_text__clipped__equals_cropped(void **state)
 {
 	(void)state;
@@ -300,8 +301,12 @@ static void sheet_text__clipped__equals_cropped(void **state)
 	struct em_image a, b;
 	assert_int_equal(em_image_init(&a, 40, 12, 0), EM_OK);
 	assert_int_equal(em_image_init(&b, 40, 12, 0), EM_OK);
-	em_sheet_text(&a, 1, 1, 9, c, "\xc3\xa9\n\x7f");
+	/* e-acute (2 bytes), a euro sign (3), newline, DEL, a stray
+	 * continuation byte (part of the DEL's '?') */
+	em_sheet_text(&a, 1, 1, 9, c, "\xc3\xa9\xe2\x82\xac\n\x7f\x80");
 	em_sheet_text(&b, 1, 1, 9, c, "????");
+	assert_int_equal(em_sheet_text_width(9, "\xc3\xa9\xe2\x82\xac\n\x7f\x80"),
+			 em_sheet_text_width(9, "????"));
 	assert_memory_equal(a.px, b.px, 40 * 12 * 4 * sizeof(float));
 	assert_true(alpha_sum(&a) > 0);
 	/* nothing for a height below 1 or no text */

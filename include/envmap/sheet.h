@@ -50,13 +50,13 @@ enum em_err em_sheet_compose(const struct em_sheet_tile *tiles, int rows, int co
 			     const char *const *row_labels,
 			     const struct em_sheet_opts *o, struct em_image *out);
 
-/* Draws text (printable ASCII; other bytes as '?') with its top-left
- * corner at x, y and a height of px pixels in colour c into img, clipped
- * to the image: the font's ink, cap top to descender bottom, fills rows
- * y .. y + px - 1 and columns x .. x + em_sheet_text_width - 1, each
- * texel blended towards c by the exact area the glyphs cover (alpha
- * likewise towards 1). Nothing is drawn for px < 1 or when a scratch
- * allocation fails. */
+/* Draws text (printable ASCII; a UTF-8 character or any other byte as
+ * one '?') with its top-left corner at x, y and a height of px pixels in
+ * colour c into img, clipped to the image: the font's ink, cap top to
+ * descender bottom, fills rows y .. y + px - 1 and columns x .. x +
+ * em_sheet_text_width - 1, each texel blended towards c by the exact
+ * area the glyphs cover (alpha likewise towards 1). Nothing is drawn for
+ * px < 1 or when a scratch allocation fails. */
 void em_sheet_text(struct em_image *img, int x, int y, int px, const float c[3],
 		   const char *text);
 

@@ -35,13 +35,21 @@ static char glyph_char(char ch)
 	return ch >= 32 && ch <= 126 ? ch : '?';
 }
 
+/* A UTF-8 continuation byte: part of the character before it, which
+ * shows as one '?' (a file name's accented letter). */
+static bool continues(char ch)
+{
+	return ((unsigned char)ch & 0xC0u) == 0x80u;
+}
+
 /* Width of text in font units. */
 static int64_t text_units(const char *text)
 {
 	int64_t u = 0;
 	for (const char *p = text; *p; p++) {
 		char s[2] = { glyph_char(*p), 0 };
-		u += stb_easy_font_width(s);
+		if (!continues(*p))
+			u += stb_easy_font_width(s);
 	}
 	return u;
 }
@@ -66,6 +74,8 @@ static unsigned char *text_cells(const char *text, int64_t w)
 	int64_t x = 0;
 	for (const char *p = text; *p; p++) {
 		char s[2] = { glyph_char(*p), 0 };
+		if (continues(*p))
+			continue;
 		float vb[GLYPH_QUADS * 16]; /* 4 vertices of 16 bytes a quad */
 		int q = stb_easy_font_print(0.0f, 0.0f, s, NULL, vb, sizeof vb);
 		for (int i = 0; i < q; i++) {
