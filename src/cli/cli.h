@@ -194,6 +194,10 @@ int cli_output_check_target(const struct cli_output *o, const char *path);
 /* path's directory ("." for a bare name, "/" for /x) into dir (n bytes);
  * returns dir. */
 const char *cli_path_dir(char *dir, size_t n, const char *path);
+/* Writes img to o->path atomically, with the writers' warnings (half
+ * overflow, PNG clipping, --tonemap on a linear format): an image that
+ * is not a map (render's). */
+int cli_output_save_image(const struct cli_output *o, const struct em_image *img);
 /* Writes target g from src, resampled one band ahead of the writer (a %s
  * path for faces); *resample_s gets the resampling time. */
 int cli_output_write(const struct cli_output *o, const char *path,

@@ -316,6 +316,13 @@ static int save(const struct cli_output *o, const char *path,
 	return EM_EXIT_OK;
 }
 
+int cli_output_save_image(const struct cli_output *o, const struct em_image *img)
+{
+	struct em_rows rows;
+	em_rows_from_image(&rows, img);
+	return save(o, o->path, &rows, false);
+}
+
 int cli_output_write(const struct cli_output *o, const char *path,
 		     const struct em_source *src, const struct em_layout_geom *g,
 		     const struct em_resample_opts *ro, double *resample_s)

@@ -235,20 +235,6 @@ static int check(struct render *r)
 	return EM_EXIT_OK;
 }
 
-static int save(const struct render *r, const struct em_image *img)
-{
-	struct em_diag d;
-	em_diag_init(&d);
-	enum em_err e = em_io_save(r->out.path, r->out.format, img, &r->out.wo, NULL, &d);
-	if (e != EM_OK) {
-		if (strcmp(r->out.path, "-") == 0)
-			cli_stdout_reported();
-		return cli_diag_error(&d, r->out.path, e);
-	}
-	cli_diag_warnings(&d, r->out.quiet);
-	return EM_EXIT_OK;
-}
-
 /* An OBJ (the object, the truth's scene): loaded, or the error printed. */
 static int load_mesh(const struct render *r, const char *path, struct em_mesh *m)
 {
@@ -315,7 +301,7 @@ static int run_sheet(struct render *r)
 			rc = EM_EXIT_FAIL;
 		} else {
 			r->out.wo.tonemap = EM_TONEMAP_NONE; /* the tiles are display values */
-			rc = save(r, &sheet);
+			rc = cli_output_save_image(&r->out, &sheet);
 		}
 		em_image_release(&sheet);
 	}
@@ -372,7 +358,7 @@ static int run_one(struct render *r)
 	}
 	double t2 = em_clock_now();
 	if (rc == EM_EXIT_OK)
-		rc = save(r, &img);
+		rc = cli_output_save_image(&r->out, &img);
 	if (rc == EM_EXIT_OK && r->out.stats)
 		fprintf(stderr, "envmap: stats: '%s' %dx%d: load %.3f s, render %.3f s, "
 			"write %.3f s\n", r->out.path, img.width, img.height, t1 - t0, t2 - t1,
