@@ -1,7 +1,8 @@
 /* test_render.c: the render camera's frame against its definition
  * (render.h), the mirror ball against the analytic reflection of every
  * pixel on a map that encodes its directions, the Lambert ball against
- * the brute-force irradiance over every texel of a real HDRI, a
+ * the brute-force irradiance over every texel of a real HDRI, GGX under
+ * a uniform sky against the Monte Carlo reference, a
  * tessellated ball (the mesh path) against the analytic one, the box
  * proxy's intersection, and thread independence. */
 #include <omp.h>
@@ -276,6 +277,78 @@ static void lambert__city__within_one_percent_of_brute_force(void **state)
 	em_sampler_free(map);
 }
 
+/* ---- GGX ---- */
+
+static void one_radiance(const void *ctx, int n, const struct em_vec3 *dirs,
+			 const float *fp, float *rgba, float *res)
+{
+	(void)ctx;
+	(void)dirs;
+	(void)fp;
+	for (int i = 0; i < n; i++) {
+		rgba[4 * i] = rgba[4 * i + 1] = rgba[4 * i + 2] = rgba[4 * i + 3] = 1.0f;
+		if (res)
+			res[i] = 0.0f;
+	}
+}
+
+/* Under a sky of radiance 1 the split sum is exact: the prefiltered map
+ * is 1 and the ball shows the directional albedo f0 x + y at n.v, which
+ * the Monte Carlo reference (truth.c, another module's sampling of the
+ * BRDF) estimates independently of the DFG table and its interpolation;
+ * in absolute terms, as the DFG's accuracy is stated. */
+static void ggx__uniform_sky__split_sum_equals_the_reference(void **state)
+{
+	(void)state;
+	enum { W = 33 };
+	struct em_layout_geom g;
+	struct em_resample_opts ro;
+	struct em_image sky, a, b;
+	struct em_source src = { one_radiance, NULL };
+	struct em_sampler *map;
+	assert_int_equal(em_layout_geom_init(&g, EM_LAYOUT_LATLONG, 32), EM_OK);
+	em_resample_opts_init(&ro);
+	assert_int_equal(em_resample(&src, &g, &ro, &sky), EM_OK);
+	assert_int_equal(em_sampler_create(&map, &sky, &g, true), EM_OK);
+	const char *mats[] = { "ggx:0.1", "ggx:0.5", "ggx:1" };
+	for (size_t m = 0; m < sizeof mats / sizeof *mats; m++) {
+		struct em_render_opts o;
+		em_render_opts_init(&o);
+		em_mat_parse(mats[m], &o.mat);
+		o.mat.color[0] = 0.04; /* a dielectric's F0, and a metal's */
+		o.mat.color[2] = 0.9;
+		o.view = view_of("ortho", 0, 0, W, W);
+		render(&o, map, NULL, &a);
+		o.light = EM_LIGHT_REFERENCE;
+		o.spp = 4096;
+		render(&o, map, NULL, &b);
+		double worst = 0, sum = 0;
+		int n = 0;
+		for (int row = 0; row < W; row++)
+			for (int col = 0; col < W; col++) {
+				double X = 2 * (col + 0.5) / W - 1, Y = 1 - 2 * (row + 0.5) / W;
+				if (X * X + Y * Y > 0.9) /* n.v > 0.3 */
+					continue;
+				const float *p = em_image_at(&a, col, row), *q = em_image_at(&b, col, row);
+				for (int k = 0; k < 3; k++, n++) {
+					worst = fmax(worst, fabs((double)p[k] - (double)q[k]));
+					sum += (double)p[k] - (double)q[k];
+				}
+			}
+		print_message("%s uniform sky: mean %+.5f, worst %.4f off the reference\n", mats[m],
+			      sum / n, worst);
+		/* the mean: the DFG's own 2e-3 (dfg.h, a brute-force quadrature
+		 * agrees: 0.9121 at n.v 0.954, roughness 0.5); the worst pixel
+		 * also the reference's noise (4096 samples, weights F G2 / G1:
+		 * a standard deviation up to some 0.005) */
+		assert_true(fabs(sum / n) < 2e-3);
+		assert_true(worst < 0.025);
+		em_image_release(&a);
+		em_image_release(&b);
+	}
+	em_sampler_free(map);
+}
+
 /* ---- the mesh path ---- */
 
 /* A UV sphere of radius 3 around (1, 2, 3) with vertex normals, as OBJ. */
@@ -407,6 +480,7 @@ int main(void)
 		cmocka_unit_test(camera_parse__fov_outside_0_180__range),
 		cmocka_unit_test(mirror_ortho__direction_map__every_pixel_the_analytic_reflection),
 		cmocka_unit_test(lambert__city__within_one_percent_of_brute_force),
+		cmocka_unit_test(ggx__uniform_sky__split_sum_equals_the_reference),
 		cmocka_unit_test(mesh__tessellated_ball__matches_the_analytic_ball),
 		cmocka_unit_test(parallax__box__looks_up_from_the_probe_to_the_exit_point),
 		cmocka_unit_test(render__same_bits_with_any_thread_count),
