@@ -226,6 +226,7 @@ struct row {
 	struct em_hit *hits;
 	struct em_render_tap *tap; /* one per pixel */
 	double *rgba;
+	int *alt;                  /* a neighbour's slot, or its opposite's */
 	struct em_vec3 *td;        /* the taps of one sampler, gathered */
 	float *tfp, *trgba;
 	int *ti;
@@ -239,6 +240,7 @@ static void row_free(struct row *b)
 	free(b->hits);
 	free(b->tap);
 	free(b->rgba);
+	free(b->alt);
 	free(b->td);
 	free(b->tfp);
 	free(b->trgba);
@@ -255,13 +257,14 @@ static bool row_alloc(struct row *b, int w, int k, bool mesh)
 	b->hits = mesh ? malloc(n * sizeof *b->hits) : NULL;
 	b->tap = malloc((size_t)w * sizeof *b->tap);
 	b->rgba = malloc(4 * (size_t)w * sizeof *b->rgba);
+	b->alt = malloc(n * sizeof *b->alt);
 	b->td = malloc((size_t)w * sizeof *b->td);
 	b->tfp = malloc((size_t)w * sizeof *b->tfp);
 	b->trgba = malloc(4 * (size_t)w * sizeof *b->trgba);
 	b->ti = malloc((size_t)w * sizeof *b->ti);
 	b->dir = b->org ? b->org + n : NULL;
 	if (!b->org || !b->s || (mesh && (!b->rays || !b->hits)) || !b->tap || !b->rgba ||
-	    !b->td || !b->tfp || !b->trgba || !b->ti) {
+	    !b->alt || !b->td || !b->tfp || !b->trgba || !b->ti) {
 		row_free(b);
 		return false;
 	}
@@ -300,22 +303,33 @@ static bool needs_footprint(const struct em_render *r)
 	return r->o.light == EM_LIGHT_MAP && !r->level && r->o.mat.kind != EM_MAT_LAMBERT;
 }
 
-/* Row y into px: each pixel's ray and, for a footprint, its four
- * neighbours' (right, down, left, up: at the silhouette, where one side
- * misses, the other). */
-static enum em_err render_row(const struct em_render *r, int y, float *px)
+/* Row y into px (b: the thread's buffers): each pixel's ray and, for a
+ * footprint, its neighbours' right and down (at the silhouette, where
+ * one misses, left or up instead). */
+static void render_row(const struct em_render *r, int y, struct row *bp, float *px)
 {
-	static const double ox[5] = { 0, 1, 0, -1, 0 }, oy[5] = { 0, 0, 1, 0, -1 };
 	const struct em_view *v = &r->o.view;
-	int w = v->width, K = needs_footprint(r) ? 5 : 1;
-	struct row b;
-	if (!row_alloc(&b, w, K, r->bvh != NULL))
-		return EM_ERR_NOMEM;
+	int w = v->width, K = needs_footprint(r) ? 3 : 1;
+	struct row b = *bp;
 	for (int x = 0; x < w; x++)
 		for (int k = 0; k < K; k++)
-			em_view_ray(v, x + 0.5 + ox[k], y + 0.5 + oy[k], &b.org[K * x + k],
+			em_view_ray(v, x + 0.5 + (k == 1), y + 0.5 + (k == 2), &b.org[K * x + k],
 				    &b.dir[K * x + k]);
 	trace(r, K * w, b.org, b.dir, b.s, b.rays, b.hits);
+	/* where a neighbour misses (the silhouette), the one on the other
+	 * side, traced after the rest into the spare slots from K w on */
+	int m = K * w;
+	for (int i = 0; K > 1 && i < K * w; i++) {
+		int x = i / K, k = i % K;
+		b.alt[i] = i;
+		if (k && b.s[K * x].hit && !b.s[i].hit) {
+			em_view_ray(v, x + 0.5 - (k == 1), y + 0.5 - (k == 2), &b.org[m], &b.dir[m]);
+			b.alt[i] = m++;
+		}
+	}
+	if (m > K * w)
+		trace(r, m - K * w, b.org + K * w, b.dir + K * w, b.s + K * w,
+		      b.rays ? b.rays + K * w : NULL, b.hits ? b.hits + K * w : NULL);
 	/* a pixel's solid angle on the axis (ortho's backdrop too: half
 	 * height 1, the 90-degree pinhole) */
 	double pix = (2.0 * v->half_h / v->height) * (2.0 * v->half_h / v->height);
@@ -329,8 +343,7 @@ static enum em_err render_row(const struct em_render *r, int y, float *px)
 		if (c->hit) {
 			double fp = 0.0;
 			if (K > 1)
-				fp = footprint(c, &b.s[K * x + (b.s[K * x + 1].hit ? 1 : 3)],
-					       &b.s[K * x + (b.s[K * x + 2].hit ? 2 : 4)]);
+				fp = footprint(c, &b.s[b.alt[K * x + 1]], &b.s[b.alt[K * x + 2]]);
 			shade(r, c, fp, key, &b.tap[x], rgba);
 		} else {
 			struct em_vec3 d = b.dir[K * x];
@@ -345,8 +358,6 @@ static enum em_err render_row(const struct em_render *r, int y, float *px)
 	read_taps(&b, w);
 	for (int x = 0; x < 4 * w; x++)
 		px[x] = (float)(b.rgba[x] * (x % 4 == 3 ? 1.0 : (double)r->o.scale));
-	row_free(&b);
-	return EM_OK;
 }
 
 enum em_err em_render_image(const struct em_render *r, struct em_image *out)
@@ -356,15 +367,23 @@ enum em_err em_render_image(const struct em_render *r, struct em_image *out)
 	if (e != EM_OK)
 		return e;
 	int fail = 0;
-	#pragma omp parallel for schedule(dynamic, 1)
-	for (int y = 0; y < v->height; y++) {
-		int f;
-		#pragma omp atomic read
-		f = fail;
-		if (!f && render_row(r, y, em_image_at(out, 0, y)) != EM_OK) {
+	/* a row's buffers a thread, allocated once: a megabyte a row would
+	 * be fresh pages (glibc maps blocks that large) to zero every row */
+	#pragma omp parallel
+	{
+		struct row b;
+		/* 3 rays a pixel and room for 2 more (the silhouette's) */
+		bool ok = row_alloc(&b, v->width, needs_footprint(r) ? 5 : 1, r->bvh != NULL);
+		if (!ok) {
 			#pragma omp atomic write
 			fail = 1;
 		}
+		#pragma omp for schedule(dynamic, 1)
+		for (int y = 0; y < v->height; y++)
+			if (ok)
+				render_row(r, y, &b, em_image_at(out, 0, y));
+		if (ok)
+			row_free(&b);
 	}
 	if (fail) {
 		em_image_release(out);
