@@ -3,7 +3,8 @@
 # of 3 (other work shares the machine); the inputs are made here from
 # ../shared/data's HDRIs (else tests/data's), upsampled to 2048x1024
 # half-float latlongs (what HDRI sites ship as previews' sources):
-#   1. a 1024x1024 preview, mirror and ggx 0.5: < 0.3 s each
+#   1. a 1024x1024 preview, mirror and ggx 0.5: < 0.3 s each (with the
+#      CPU seconds, which a loaded machine inflates less)
 #   2. a --sheet of 8 HDRIs (the two maps at 4 yaws each): < 3 s
 #   3. the split sum's own error: GGX balls at roughness 0.1, 0.25, 0.5,
 #      0.75, 1 against --reference (Monte Carlo over the map, 4096
@@ -25,6 +26,12 @@ now() { date +%s.%N; }
 best() { printf '%s\n' "$@" | sort -g | head -1; }
 wall() { t0=$(now); "$@" >/dev/null 2>&1; t1=$(now); awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }'; }
 best3() { a=$(wall "$@"); b=$(wall "$@"); c=$(wall "$@"); best "$a" "$b" "$c"; }
+# cpu CMD...: user + system seconds of one run (what a loaded machine
+# cannot inflate as much as the wall clock)
+cpu() {
+	/usr/bin/time -f '%U %S' -o cpu.txt "$@" >/dev/null 2>&1 || true
+	awk '{ printf "%.3f", $1 + $2 }' cpu.txt
+}
 # psnr A B: "tone-mapped T dB, linear L dB" of two ortho balls
 psnr() {
 	"$bin" diff "$1" "$2" --from-a sphere --from-b sphere --json 2>/dev/null |
@@ -41,16 +48,15 @@ for m in city courtyard; do
 done
 echo "inputs: 2048x1024 half latlongs from city.exr and courtyard.exr; $(nproc) cores; best of 3"
 
+echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
 for mat in mirror ggx:0.5; do
-	t=$(best3 "$bin" render city_0.exr -o preview.png --size 1024x1024 --material "$mat" \
-		--camera persp:40 --tonemap aces)
-	echo "1. 1024x1024 $mat preview (persp:40, PNG): $t s (goal < 0.3 s)"
+	set -- "$bin" render city_0.exr -o preview.png --size 1024x1024 --material "$mat" \
+		--camera persp:40 --tonemap aces
+	echo "1. 1024x1024 $mat preview (persp:40, PNG): $(best3 "$@") s (goal < 0.3 s); CPU $(cpu "$@") s, one thread $(cpu "$@" -j 1) s"
 done
-t=$(best3 "$bin" render city_0.exr -o preview.png --size 1024x1024 --tonemap aces)
-echo "   1024x1024 mirror, ortho: $t s"
 
-t=$(best3 "$bin" render ./*_*.exr --sheet -o sheet.png --tonemap aces)
-echo "2. --sheet of 8 HDRIs (256x256 balls): $t s (goal < 3 s)"
+set -- "$bin" render ./*_*.exr --sheet -o sheet.png --tonemap aces
+echo "2. --sheet of 8 HDRIs (256x256 balls): $(best3 "$@") s (goal < 3 s); CPU $(cpu "$@") s"
 
 echo "3. split sum vs Monte Carlo (courtyard, 96x96 ortho balls, 4096 samples a pixel):"
 "$bin" convert "$data/courtyard.exr" -o cy.exr --to latlong --size 512 --quiet
