@@ -180,6 +180,7 @@ bench: envmap $(BENCH_BIN) $(BENCH_OBJ) $(BENCH_EMBREE) $(BENCH_QUALITY)
 	@sh bench/bake.sh ./envmap $(BENCH_EMBREE)
 	@sh bench/ibl.sh ./envmap $(BUILD)/bench/bench_ibl
 	@sh bench/bake_cycles.sh ./envmap $(BENCH_QUALITY) $(BENCH_EMBREE)
+	@sh bench/render.sh ./envmap
 
 # bash completion where bash-completion loads it on demand; zsh's in its
 # site-functions, pointed at the bash one (tools/completion/_envmap)

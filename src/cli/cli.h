@@ -156,6 +156,9 @@ enum {
  * --tonemap, --face-names). */
 extern const struct cli_opt cli_output_file_opts[];
 extern const struct cli_opt cli_output_opts[];
+/* --exposure and --tonemap alone (in cli_output_opts), for commands
+ * writing radiance that is not a map (render). */
+extern const struct cli_opt cli_output_tone_opts[];
 
 struct cli_output {
 	const char *path, *to_name;
@@ -191,6 +194,10 @@ int cli_output_check_target(const struct cli_output *o, const char *path);
 /* path's directory ("." for a bare name, "/" for /x) into dir (n bytes);
  * returns dir. */
 const char *cli_path_dir(char *dir, size_t n, const char *path);
+/* Writes img to o->path atomically, with the writers' warnings (half
+ * overflow, PNG clipping, --tonemap on a linear format): an image that
+ * is not a map (render's). */
+int cli_output_save_image(const struct cli_output *o, const struct em_image *img);
 /* Writes target g from src, resampled one band ahead of the writer (a %s
  * path for faces); *resample_s gets the resampling time. */
 int cli_output_write(const struct cli_output *o, const char *path,
@@ -202,5 +209,6 @@ int cli_output_write(const struct cli_output *o, const char *path,
 extern const struct cli_command cli_cmd_bake, cli_cmd_convert, cli_cmd_diff,
 	cli_cmd_info, cli_cmd_lookup;
 extern const struct cli_command cli_cmd_prefilter, cli_cmd_sh, cli_cmd_dfg;
+extern const struct cli_command cli_cmd_render;
 
 #endif
