@@ -1,6 +1,7 @@
 /* test_bake.c: the baker's options (defaults, ranges, what it hands the
- * resampler), its texture warnings in a struct em_diag, and its ray
- * counters through the const source context. */
+ * sample driver), its texture warnings in a struct em_diag, its ray
+ * counters through the const source context, and the record of a bake
+ * (em_bake_meta). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,13 +37,15 @@ static void bake_opts_check__ranges__the_rule_in_the_diag(void **state)
 	struct em_bake_opts o;
 	struct em_diag d;
 	em_bake_opts_init(&o);
-	o.spp = 64;
+	o.spp = 1 << 20; /* any count up to 2^20: no k x k rule */
 	o.max_bounces = 1;
 	assert_int_equal(em_bake_opts_check(&o, NULL), EM_OK);
 	o.spp = 65;
+	assert_int_equal(em_bake_opts_check(&o, NULL), EM_OK);
+	o.spp = (1 << 20) + 1;
 	em_diag_init(&d);
 	assert_int_equal(em_bake_opts_check(&o, &d), EM_ERR_RANGE);
-	assert_string_equal(d.error.text, "spp 65 out of range 1..64");
+	assert_string_equal(d.error.text, "spp 1048577 out of range 1..1048576");
 	assert_string_equal(d.error.file, "");
 	o.spp = -1;
 	assert_int_equal(em_bake_opts_check(&o, NULL), EM_ERR_RANGE);
@@ -158,31 +161,30 @@ static void bake_create__bad_options__refused_with_the_rule(void **state)
 	unload(&s);
 }
 
-/* A baker of s with o (which must succeed) and its resampler options. */
+/* A baker of s with o (which must succeed) and its driver options. */
 static struct em_bake *create(const struct scene *s, const struct em_bake_opts *o,
-			      struct em_resample_opts *ro)
+			      struct em_progressive_opts *po)
 {
 	struct em_bake *b;
 	assert_int_equal(em_bake_create(&b, &s->mesh, o, NULL), EM_OK);
-	em_bake_resample_opts(b, ro);
+	em_bake_progressive_opts(b, po);
 	return b;
 }
 
-/* The resampler's options: the shade's spp, seed + 1, bilinear; the
- * origin in the middle of the bounds unless given. */
-static void bake_resample_opts__defaults_resolved(void **state)
+/* The driver's options: the shade's spp, the seed, the centre alone for
+ * 1 spp; the origin in the middle of the bounds unless given. */
+static void bake_progressive_opts__defaults_resolved(void **state)
 {
 	(void)state;
 	static struct scene s;
 	load(&s, 0, "");
 	struct em_bake_opts o;
 	em_bake_opts_init(&o);
-	struct em_resample_opts ro;
-	struct em_bake *b = create(&s, &o, &ro);
-	assert_int_equal(ro.spp, 16);
-	assert_true(ro.seed == 2);
-	assert_int_equal(ro.filter, EM_FILTER_BILINEAR);
-	assert_true(ro.scale == 1.0f && ro.m[0][0] == 1.0 && ro.m[0][1] == 0.0);
+	struct em_progressive_opts po;
+	struct em_bake *b = create(&s, &o, &po);
+	assert_int_equal(po.spp, 16);
+	assert_true(po.seed == 1 && po.first == 0 && !po.centre);
+	assert_true(po.scale == 1.0f && po.noise == 0 && po.seconds == 0);
 	struct em_vec3 c = em_bake_origin(b);
 	assert_true(c.x == 0.0 && c.y == 0.0 && c.z == -1.0); /* the quad's centre */
 	em_bake_free(b);
@@ -190,22 +192,27 @@ static void bake_resample_opts__defaults_resolved(void **state)
 	o.seed = 0;
 	o.origin = em_vec3(0.25, 0.5, 2);
 	o.origin_set = true;
-	b = create(&s, &o, &ro);
-	assert_int_equal(ro.spp, 4);
-	assert_true(ro.seed == 1);
+	b = create(&s, &o, &po);
+	assert_int_equal(po.spp, 4);
+	assert_true(po.seed == 0);
 	c = em_bake_origin(b);
 	assert_true(c.x == 0.25 && c.y == 0.5 && c.z == 2.0);
 	em_bake_free(b);
 	o.spp = 5;
-	b = create(&s, &o, &ro);
-	assert_int_equal(ro.spp, 5);
+	b = create(&s, &o, &po);
+	assert_int_equal(po.spp, 5);
+	em_bake_free(b);
+	o.spp = 1;
+	b = create(&s, &o, &po);
+	assert_true(po.spp == 1 && po.centre);
 	em_bake_free(b);
 	unload(&s);
 }
 
 /* Tracing through the const source context counts its rays: on a cube
- * layout every sub-sample has a direction, so the primary rays are
- * exactly 6 faces x 4 x 4 texels x 3 x 3 sub-samples (spp 5). */
+ * layout every sample has a direction, so the primary rays are exactly
+ * 6 faces x 4 x 4 texels x 5 samples (spp 5: five, not the 3 x 3 of the
+ * old square rule). */
 static void bake_source__counts_rays_through_const_ctx(void **state)
 {
 	(void)state;
@@ -217,20 +224,100 @@ static void bake_source__counts_rays_through_const_ctx(void **state)
 	o.spp = 5;
 	o.origin = em_vec3(0, 0, 1);
 	o.origin_set = true;
-	struct em_resample_opts ro;
-	struct em_bake *b = create(&s, &o, &ro);
-	struct em_source src;
+	struct em_progressive_opts po;
+	struct em_bake *b = create(&s, &o, &po);
+	struct em_keyed_source src;
 	em_bake_source(b, &src);
 	struct em_layout_geom g;
 	assert_int_equal(em_layout_geom_init(&g, EM_LAYOUT_HCROSS, 4), EM_OK);
-	assert_true(em_resample_sample_count(&g, &ro) == 6 * 16 * 9);
+	assert_true(em_progressive_total(&g, &po) == 6 * 16 * 5);
 	struct em_image img;
-	assert_int_equal(em_resample(&src, &g, &ro, &img), EM_OK);
-	assert_true(em_bake_primary_rays(b) == 6 * 16 * 9);
-	assert_true(em_bake_rays(b) == 6 * 16 * 9); /* albedo: no bounces */
+	struct em_progressive_stats st;
+	memset(&st, 0, sizeof st);
+	assert_int_equal(em_image_init(&img, g.width, g.height, 0), EM_OK);
+	assert_int_equal(em_progressive_rows(&src, &g, &po, 0, g.height, img.px, NULL, &st),
+			 EM_OK);
+	assert_true(em_bake_primary_rays(b) == 6 * 16 * 5);
+	assert_true(em_bake_rays(b) == 6 * 16 * 5); /* albedo: no bounces */
+	assert_true(st.samples == 6 * 16 * 5);
 	em_image_release(&img);
 	em_bake_free(b);
 	unload(&s);
+}
+
+/* The record: text round trip, the keys a merge compares, bad words. */
+static void bake_meta__parse_format_mismatch(void **state)
+{
+	(void)state;
+	struct em_bake_meta a, b;
+	struct em_diag d;
+	const char *text = "shard=1/2 samples=0+8 spp=16 layout=latlong size=64 scene=00ab";
+	assert_int_equal(em_bake_meta_parse(text, &a, NULL), EM_OK);
+	assert_int_equal(a.n, 6);
+	assert_string_equal(em_bake_meta_get(&a, "layout"), "latlong");
+	assert_null(em_bake_meta_get(&a, "seed"));
+	char buf[256];
+	assert_int_equal(em_bake_meta_format(&a, buf, sizeof buf), strlen(text));
+	assert_string_equal(buf, text);
+	b = a;
+	assert_int_equal(em_bake_meta_set(&b, "shard", "%d/%d", 2, 2), EM_OK);
+	assert_int_equal(em_bake_meta_set(&b, "samples", "8+8"), EM_OK);
+	assert_null(em_bake_meta_mismatch(&a, &b)); /* only the range differs */
+	assert_int_equal(em_bake_meta_set(&b, "size", "32"), EM_OK);
+	assert_string_equal(em_bake_meta_mismatch(&a, &b), "size");
+	b = a;
+	assert_int_equal(em_bake_meta_set(&b, "seed", "2"), EM_OK);
+	assert_string_equal(em_bake_meta_mismatch(&a, &b), "seed"); /* only in b */
+	static const struct {
+		const char *text, *why;
+	} bad[] = {
+		{ "spp", "word 1: no '='" },
+		{ "=3", "word 1: no key" },
+		{ "a=1 b=", "word 2: no value" },
+		{ "a=1  b=2", "word 2: no key" },
+		{ "a=1 A=2", "word 2: no key" },
+		{ "a=1 a=2", "word 2: 'a' twice" },
+		{ "a=1\tb=2", "word 1: bad character" },
+		{ "a=1 ", "word 1: bad character" },
+	};
+	for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+		em_diag_init(&d);
+		assert_int_equal(em_bake_meta_parse(bad[i].text, &a, &d), EM_ERR_FORMAT);
+		assert_string_equal(d.error.text, bad[i].why);
+	}
+}
+
+/* The baker's part of the record: the scene's hash follows its content,
+ * not its path. */
+static void bake_describe__scene_hash_follows_content(void **state)
+{
+	(void)state;
+	static struct scene s1, s2;
+	load(&s1, 0, "");
+	load(&s2, 0, "");
+	struct em_bake_opts o;
+	em_bake_opts_init(&o);
+	struct em_progressive_opts po;
+	struct em_bake *b1 = create(&s1, &o, &po), *b2 = create(&s2, &o, &po);
+	struct em_bake_meta m1, m2;
+	em_bake_meta_init(&m1);
+	em_bake_meta_init(&m2);
+	assert_int_equal(em_bake_describe(b1, &m1), EM_OK);
+	assert_int_equal(em_bake_describe(b2, &m2), EM_OK);
+	assert_null(em_bake_meta_mismatch(&m1, &m2)); /* other directories */
+	assert_string_equal(em_bake_meta_get(&m1, "shade"), "path");
+	assert_string_equal(em_bake_meta_get(&m1, "origin"), "0,0,-1");
+	assert_string_equal(em_bake_meta_get(&m1, "background"), "0,0,0");
+	em_bake_free(b2);
+	s2.mesh.pos[0] += 0.5f; /* one vertex moved */
+	b2 = create(&s2, &o, &po);
+	em_bake_meta_init(&m2);
+	assert_int_equal(em_bake_describe(b2, &m2), EM_OK);
+	assert_string_equal(em_bake_meta_mismatch(&m1, &m2), "scene");
+	em_bake_free(b1);
+	em_bake_free(b2);
+	unload(&s1);
+	unload(&s2);
 }
 
 int main(void)
@@ -240,8 +327,10 @@ int main(void)
 		cmocka_unit_test(bake_opts_check__ranges__the_rule_in_the_diag),
 		cmocka_unit_test(bake_create__missing_textures__warnings_with_their_path),
 		cmocka_unit_test(bake_create__bad_options__refused_with_the_rule),
-		cmocka_unit_test(bake_resample_opts__defaults_resolved),
+		cmocka_unit_test(bake_progressive_opts__defaults_resolved),
 		cmocka_unit_test(bake_source__counts_rays_through_const_ctx),
+		cmocka_unit_test(bake_meta__parse_format_mismatch),
+		cmocka_unit_test(bake_describe__scene_hash_follows_content),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -63,6 +63,7 @@ enum em_format_list {
 
 #define EM_DETAIL_MAX 160
 #define EM_META_TEXT 64
+#define EM_META_BAKE 1024 /* the envmapBake text, with its NUL */
 
 /* What a file said about itself, for `info` and layout detection. */
 struct em_image_meta {
@@ -76,6 +77,8 @@ struct em_image_meta {
 	bool tiled;                    /* EXR only */
 	int levels;                    /* mip levels in the file (KTX2, KTX,
 					* DDS); 0 for formats without */
+	char bake[EM_META_BAKE];       /* EXR's envmapBake attribute (bake.h's
+					* record of what made the file), or "" */
 };
 
 struct em_read_opts {
@@ -103,6 +106,8 @@ struct em_write_opts {
 	const char *writer;  /* the program, recorded where a format has a
 			      * place for it (KTX2's KTXwriter); NULL:
 			      * "envmap" */
+	const char *bake;    /* EXR: recorded as the envmapBake text (bake.h's
+			      * record of a bake), or NULL */
 };
 
 /* Rows of an image for the writers, pulled top to bottom in bands, so a

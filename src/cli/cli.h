@@ -196,11 +196,16 @@ const char *cli_path_dir(char *dir, size_t n, const char *path);
 int cli_output_write(const struct cli_output *o, const char *path,
 		     const struct em_source *src, const struct em_layout_geom *g,
 		     const struct em_resample_opts *ro, double *resample_s);
+/* The same from rows of the whole target g (g->height of them; the
+ * bake's, an image's), pulled in order. */
+int cli_output_write_rows(const struct cli_output *o, const char *path,
+			  const struct em_layout_geom *g, const struct em_rows *whole);
 
 /* ---- commands: one file each ---- */
 
 extern const struct cli_command cli_cmd_bake, cli_cmd_convert, cli_cmd_diff,
 	cli_cmd_info, cli_cmd_lookup;
 extern const struct cli_command cli_cmd_prefilter, cli_cmd_sh, cli_cmd_dfg;
+extern const struct cli_command cli_cmd_merge;
 
 #endif

@@ -1,6 +1,8 @@
 /* cli_bake.c: `envmap bake`: ray-trace an OBJ scene from a point into an
  * environment map of any layout, through the same target enumeration as
- * convert (one code path for texel directions). */
+ * convert (one code path for texel directions), by the sample driver
+ * (progressive.h): fixed, adaptive (--noise) or timed (--time) sample
+ * counts, a shard of the sample range (--shard), progress on stderr. */
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -14,7 +16,7 @@
 #include "envmap/clock.h"
 
 enum { OPT_ORIGIN = 1, OPT_SPP, OPT_SEED, OPT_SHADE, OPT_BOUNCES, OPT_RR_DEPTH, OPT_BG,
-       OPT_BG_FROM, OPT_PROGRESS };
+       OPT_BG_FROM, OPT_PROGRESS, OPT_NOISE, OPT_TIME, OPT_ERROR_OUT, OPT_SHARD };
 
 static int run_bake(int argc, char **argv);
 
@@ -24,8 +26,16 @@ static const struct cli_opt bake_opts[] = {
 	  OPT_ORIGIN, NULL },
 	{ "shade", 0, "S", "path (default: path-traced radiance), albedo\n"
 	  "(Kd times map_Kd, plus Ke), normal, distance", OPT_SHADE, NULL },
-	{ "spp", 0, "N", "samples per texel, stratified (default 16 for\n"
-	  "path, 4 otherwise; rounded up to a square)", OPT_SPP, NULL },
+	{ "spp", 0, "N", "samples per texel, 1..1048576 (default 16 for path,\n"
+	  "4 otherwise); with --noise or --time, the most", OPT_SPP, NULL },
+	{ "noise", 0, "T", "adaptive: a texel stops once the relative standard\n"
+	  "error of its mean luminance is at most T", OPT_NOISE, NULL },
+	{ "time", 0, "SECONDS", "passes of 1, 2, 4 ... samples per texel until the\n"
+	  "budget; writes what was reached", OPT_TIME, NULL },
+	{ "error-out", 0, "FILE", "also write each texel's standard error (RGB)",
+	  OPT_ERROR_OUT, NULL },
+	{ "shard", 0, "K/N", "only the K-th of N sample ranges, as float EXR\n"
+	  "(envmap merge joins them); not with --noise or --time", OPT_SHARD, NULL },
 	{ "seed", 0, "N", "random seed (default 1); same bits with any threads",
 	  OPT_SEED, NULL },
 	{ "max-bounces", 0, "N", "a path ends after N bounces (default 64)", OPT_BOUNCES, NULL },
@@ -47,8 +57,8 @@ const struct cli_command cli_cmd_bake = {
 	.summary = "ray-trace an OBJ scene from a point into an environment map",
 	.usage = "SCENE.obj -o OUT --to LAYOUT [options]",
 	.about = "Ray-trace an OBJ/MTL scene with Embree from a point into an environment\n"
-		 "map: every texel of the output layout shoots stratified rays over its\n"
-		 "footprint into the scene. --size defaults to face 256, or its\n"
+		 "map: every texel of the output layout shoots rays over its footprint\n"
+		 "into the scene. --size defaults to face 256, or its\n"
 		 "equivalent; --max-texels applies to textures and background maps.",
 	.opts = bake_opts,
 	.run = run_bake,
@@ -60,6 +70,10 @@ struct bake {
 	struct em_bake_opts bo;
 	struct em_read_opts rd;
 	bool progress;
+	double noise, seconds;
+	const char *error_out;
+	long shard, shards; /* K of N; 0: no shard */
+	enum em_format error_format;
 };
 
 static int parse_triple(const char *cmd, const char *what, const char *arg,
@@ -126,6 +140,32 @@ static int on_option(void *ctx, const struct cli_arg *a)
 	case OPT_BG: b->bg = arg; return EM_EXIT_OK;
 	case OPT_BG_FROM: b->bg_from = arg; return EM_EXIT_OK;
 	case OPT_PROGRESS: b->progress = true; return EM_EXIT_OK;
+	case OPT_NOISE:
+		if (cli_parse_double(arg, &b->noise) != EM_OK || !(b->noise > 0))
+			return cli_usage_error("bake", "'%s': noise must be a relative error "
+					       "> 0", arg);
+		return EM_EXIT_OK;
+	case OPT_TIME:
+		if (cli_parse_double(arg, &b->seconds) != EM_OK || !(b->seconds > 0) ||
+		    b->seconds > 1e9)
+			return cli_usage_error("bake", "'%s': time must be seconds > 0", arg);
+		return EM_EXIT_OK;
+	case OPT_ERROR_OUT: b->error_out = arg; return EM_EXIT_OK;
+	case OPT_SHARD: {
+		const char *slash = strchr(arg, '/');
+		char k[32];
+		if (slash && (size_t)(slash - arg) < sizeof k) {
+			memcpy(k, arg, (size_t)(slash - arg));
+			k[slash - arg] = '\0';
+		}
+		if (!slash || (size_t)(slash - arg) >= sizeof k ||
+		    cli_parse_long(k, &b->shard) != EM_OK ||
+		    cli_parse_long(slash + 1, &b->shards) != EM_OK || b->shards < 1 ||
+		    b->shards > EM_BAKE_SPP_MAX || b->shard < 1 || b->shard > b->shards)
+			return cli_usage_error("bake", "'%s': shard must be K/N with "
+					       "1 <= K <= N", arg);
+		return EM_EXIT_OK;
+	}
 	case CLI_ID_MAX_TEXELS:
 		if (cli_parse_max_texels("bake", arg, &b->rd))
 			return EM_EXIT_USAGE;
@@ -135,28 +175,118 @@ static int on_option(void *ctx, const struct cli_arg *a)
 	return cli_output_option(&b->out, "bake", a->id, arg);
 }
 
-/* Progress on stderr: a thread that looks at the ray counters. */
+/* Progress on stderr: a thread that looks at the driver's counter. On a
+ * terminal one line rewritten in place; into a file or pipe a whole line
+ * every STEP percent. The closing line (progress_end) is 100% and the
+ * run's own rate. */
+enum { STEP = 5 };
+
 struct progress {
 	const struct em_bake *bake;
-	double total, t0;
-	atomic_bool stop;
+	struct em_progress count;
+	double t0, seconds; /* start; the --time budget (0: none) */
+	bool tty, stop;
+	int step; /* the last STEP printed, into a file */
+	pthread_mutex_t mu;
+	pthread_cond_t cv;
 	pthread_t thread;
 };
+
+static void progress_line(struct progress *p, double pct, double rate, const char *tail)
+{
+	if (p->tty)
+		fprintf(stderr, "\renvmap: bake: %3.0f%%  %.1f Mrays/s  %s   ", pct, rate / 1e6,
+			tail);
+	else
+		fprintf(stderr, "envmap: bake: %.0f%%  %.1f Mrays/s  %s\n", pct, rate / 1e6, tail);
+}
 
 static void *progress_main(void *arg)
 {
 	struct progress *p = arg;
-	while (!atomic_load(&p->stop)) {
-		struct timespec ts = { 0, 250000000 };
-		nanosleep(&ts, NULL);
-		double done = (double)em_bake_primary_rays(p->bake) / p->total;
-		double dt = em_clock_now() - p->t0, rate = (double)em_bake_rays(p->bake) / dt;
+	pthread_mutex_lock(&p->mu);
+	while (!p->stop) {
+		struct timespec ts;
+		clock_gettime(CLOCK_REALTIME, &ts);
+		ts.tv_nsec += 250000000;
+		ts.tv_sec += ts.tv_nsec / 1000000000;
+		ts.tv_nsec %= 1000000000;
+		pthread_cond_timedwait(&p->cv, &p->mu, &ts);
+		if (p->stop)
+			break;
+		double total = (double)atomic_load(&p->count.total);
+		double dt = em_clock_now() - p->t0;
+		double done = total > 0 ? (double)atomic_load(&p->count.done) / total : 0;
+		if (p->seconds > 0)
+			done = fmax(done, dt / p->seconds);
+		done = fmin(done, 0.99); /* 100% is the end's */
 		double eta = done > 0 ? dt * (1 - done) / done : 0;
-		fprintf(stderr, "\renvmap: bake: %3.0f%%  %.1f Mrays/s  ETA %.0f s   ",
-			100 * fmin(done, 1.0), rate / 1e6, eta);
+		char tail[64];
+		snprintf(tail, sizeof tail, "ETA %.0f s", eta);
+		if (p->tty || (int)(100 * done) / STEP > p->step) {
+			p->step = (int)(100 * done) / STEP;
+			progress_line(p, p->tty ? 100 * done : STEP * p->step,
+				      (double)em_bake_rays(p->bake) / dt, tail);
+		}
 	}
-	fputs("\n", stderr);
+	pthread_mutex_unlock(&p->mu);
 	return NULL;
+}
+
+static bool progress_start(struct progress *p)
+{
+	p->step = 0;
+	p->stop = false;
+	pthread_mutex_init(&p->mu, NULL);
+	pthread_cond_init(&p->cv, NULL);
+	p->t0 = em_clock_now();
+	return pthread_create(&p->thread, NULL, progress_main, p) == 0;
+}
+
+/* Stops the thread and prints 100% with the rate over trace_s. */
+static void progress_end(struct progress *p, double trace_s)
+{
+	pthread_mutex_lock(&p->mu);
+	p->stop = true;
+	pthread_cond_signal(&p->cv);
+	pthread_mutex_unlock(&p->mu);
+	pthread_join(p->thread, NULL);
+	pthread_mutex_destroy(&p->mu);
+	pthread_cond_destroy(&p->cv);
+	char tail[64];
+	snprintf(tail, sizeof tail, "%.1f s", trace_s);
+	progress_line(p, 100, trace_s > 0 ? (double)em_bake_rays(p->bake) / trace_s : 0, tail);
+	if (p->tty)
+		fputs("\n", stderr);
+}
+
+/* The driver's rows for the writers: traced band by band as they are
+ * pulled (or, under --time, all at once first), the errors kept whole
+ * for --error-out. */
+struct trace {
+	struct em_keyed_source src;
+	const struct em_layout_geom *g;
+	struct em_progressive_opts po;
+	struct em_image whole, error; /* whole: the --time run's means */
+	struct em_progressive_stats st;
+	double seconds;
+};
+
+static const float *trace_get(void *ctx, int y0, int n, float *scratch, enum em_err *err)
+{
+	struct trace *t = ctx;
+	if (t->whole.px)
+		return em_image_at(&t->whole, 0, y0);
+	double t0 = em_clock_now();
+	enum em_err e = em_progressive_rows(&t->src, t->g, &t->po, y0, n, scratch,
+					    t->error.px ? em_image_at(&t->error, 0, y0) : NULL,
+					    &t->st);
+	t->seconds += em_clock_now() - t0;
+	if (e != EM_OK) {
+		*err = e;
+		return NULL;
+	}
+	return scratch;
 }
 
 static int load_background(struct bake *b, struct cli_map *map)
@@ -178,6 +308,44 @@ static int load_background(struct bake *b, struct cli_map *map)
 	if (rc == EM_EXIT_OK)
 		b->bo.bg_map = map->sampler;
 	return rc;
+}
+
+/* The record of this bake (bake.h's em_bake_meta) into buf, and the
+ * shard's sample range into po. */
+static int describe(const struct bake *b, const struct em_bake *bk,
+		    const struct em_layout_geom *g, struct em_progressive_opts *po,
+		    char *buf, size_t n)
+{
+	static struct em_bake_meta m;
+	em_bake_meta_init(&m);
+	uint32_t spp = po->spp;
+	long k = b->shards ? b->shard : 1, nk = b->shards ? b->shards : 1;
+	po->first = (uint32_t)((uint64_t)spp * (uint64_t)(k - 1) / (uint64_t)nk);
+	po->spp = (uint32_t)((uint64_t)spp * (uint64_t)k / (uint64_t)nk) - po->first;
+	enum em_err e = em_bake_meta_set(&m, "shard", "%ld/%ld", k, nk);
+	if (e == EM_OK)
+		e = em_bake_meta_set(&m, "samples", "%u+%u", po->first, po->spp);
+	if (e == EM_OK)
+		e = em_bake_meta_set(&m, "spp", "%u", spp);
+	if (e == EM_OK)
+		e = em_bake_meta_set(&m, "layout", "%s", em_layout_name(g->layout));
+	if (e == EM_OK)
+		e = em_bake_meta_set(&m, "size", "%d", g->size);
+	if (e == EM_OK)
+		e = em_bake_meta_set(&m, "exposure", "%.9g", (double)b->out.scale);
+	if (e == EM_OK && b->noise > 0)
+		e = em_bake_meta_set(&m, "noise", "%.9g", b->noise);
+	if (e == EM_OK && b->seconds > 0)
+		e = em_bake_meta_set(&m, "time", "%.9g", b->seconds);
+	if (e == EM_OK)
+		e = em_bake_meta_set(&m, "version", "%s", EM_VERSION);
+	if (e == EM_OK)
+		e = em_bake_describe(bk, &m);
+	if (e != EM_OK || em_bake_meta_format(&m, buf, n) >= n) {
+		em_error("'%s': the bake's record does not fit", b->out.path);
+		return EM_EXIT_FAIL;
+	}
+	return EM_EXIT_OK;
 }
 
 static int run(struct bake *b)
@@ -228,36 +396,92 @@ static int run(struct bake *b)
 		rc = EM_EXIT_FAIL;
 		goto out;
 	}
-	struct em_resample_opts ro;
-	em_bake_resample_opts(bk, &ro);
-	ro.scale = b->out.scale;
-	struct em_source src;
-	em_bake_source(bk, &src);
-	struct progress pr = { bk, 0, em_clock_now(), false, 0 };
-	bool show = !b->out.quiet && (b->progress || isatty(STDERR_FILENO));
-	/* the rays to come, for the percentage (a pass over the target, only
-	 * when shown) */
-	pr.total = show ? (double)em_resample_sample_count(&g, &ro) : 0.0;
-	bool started = show && pthread_create(&pr.thread, NULL, progress_main, &pr) == 0;
-	double t1 = em_clock_now(), resample_s;
-	rc = cli_output_write(&b->out, b->out.path, &src, &g, &ro, &resample_s);
-	if (started) {
-		atomic_store(&pr.stop, true);
-		pthread_join(pr.thread, NULL);
+	static struct trace tr; /* big: the driver's options and images */
+	memset(&tr, 0, sizeof tr);
+	tr.g = &g;
+	em_bake_source(bk, &tr.src);
+	em_bake_progressive_opts(bk, &tr.po);
+	char record[EM_META_BAKE];
+	rc = describe(b, bk, &g, &tr.po, record, sizeof record);
+	if (rc)
+		goto out;
+	b->out.wo.bake = record;
+	tr.po.noise = b->noise;
+	tr.po.seconds = b->seconds;
+	tr.po.scale = b->out.scale;
+	static struct progress pr;
+	memset(&pr, 0, sizeof pr);
+	pr.bake = bk;
+	pr.seconds = b->seconds;
+	pr.tty = isatty(STDERR_FILENO);
+	tr.po.progress = &pr.count;
+	bool show = !b->out.quiet && (b->progress || pr.tty);
+	if (show) /* a pass over the target, only when shown */
+		atomic_store(&pr.count.total, em_progressive_total(&g, &tr.po));
+	bool started = show && progress_start(&pr);
+	double t1 = em_clock_now();
+	enum em_err te = EM_OK;
+	if (b->error_out)
+		te = em_image_init(&tr.error, g.width, g.height, EM_IMAGE_MAX_TEXELS);
+	if (te == EM_OK && b->seconds > 0) { /* one budget for the whole map */
+		te = em_image_init(&tr.whole, g.width, g.height, EM_IMAGE_MAX_TEXELS);
+		if (te == EM_OK)
+			te = em_progressive_rows(&tr.src, &g, &tr.po, 0, g.height, tr.whole.px,
+						 tr.error.px, &tr.st);
+		tr.seconds = em_clock_now() - t1;
+	}
+	if (te != EM_OK) {
+		em_error("'%s': %s", b->out.path, em_err_str(te));
+		rc = EM_EXIT_FAIL;
+	}
+	struct em_rows rows = { g.width, g.height, trace_get, &tr };
+	if (rc == EM_EXIT_OK)
+		rc = cli_output_write_rows(&b->out, b->out.path, &g, &rows);
+	if (started)
+		progress_end(&pr, tr.seconds);
+	if (rc == EM_EXIT_OK && b->error_out) {
+		struct cli_output eo = b->out;
+		eo.path = b->error_out;
+		eo.format = b->error_format;
+		eo.wo.bake = NULL; /* not a shard: merge must refuse it */
+		em_rows_from_image(&rows, &tr.error);
+		rc = cli_output_write_rows(&eo, eo.path, &g, &rows);
 	}
 	double t2 = em_clock_now();
-	if (b->out.stats)
-		fprintf(stderr, "envmap: stats: '%s' -> '%s' %dx%d, %d spp, %s: load %.3f s "
-			"(BVH %.3f s, %zu emissive triangles), trace %.3f s, %llu rays, "
-			"%.2f Mrays/s, total with writing %.3f s\n", b->scene, b->out.path,
-			g.width, g.height, em_resample_subsamples(&ro),
-			em_shade_name(b->bo.shade), t1 - t0, em_bake_build_seconds(bk),
-			em_bake_emitters(bk), resample_s, (unsigned long long)em_bake_rays(bk),
-			(double)em_bake_rays(bk) / resample_s / 1e6, t2 - t0);
+	if (rc == EM_EXIT_OK && b->out.stats)
+		fprintf(stderr, "envmap: stats: '%s' -> '%s' %dx%d, spp %u..%u (mean %.1f%s), %s: "
+			"load %.3f s (BVH %.3f s, %zu emissive triangles), trace %.3f s, %llu "
+			"rays, %.2f Mrays/s, total with writing %.3f s\n", b->scene, b->out.path,
+			g.width, g.height, tr.st.spp_min, tr.st.spp_max,
+			tr.st.texels ? (double)tr.st.samples / (double)tr.st.texels : 0.0,
+			tr.st.out_of_time ? ", out of time" : "", em_shade_name(b->bo.shade),
+			t1 - t0, em_bake_build_seconds(bk), em_bake_emitters(bk), tr.seconds,
+			(unsigned long long)em_bake_rays(bk),
+			(double)em_bake_rays(bk) / tr.seconds / 1e6, t2 - t0);
+	em_image_release(&tr.whole);
+	em_image_release(&tr.error);
 out:
 	em_bake_free(bk);
 	cli_map_release(&bgmap);
 	em_mesh_release(&mesh);
+	return rc;
+}
+
+/* --error-out FILE: a file of its own format (from its name), %s as -o. */
+static int check_error_out(struct bake *b)
+{
+	struct cli_output eo = b->out;
+	eo.path = b->error_out;
+	eo.format = EM_FORMAT_NONE;
+	if ((b->out.to == EM_LAYOUT_FACES) != (strstr(eo.path, "%s") != NULL))
+		return cli_usage_error("bake", "'%s': --error-out needs %%s exactly when "
+				       "--to faces", eo.path);
+	if (strcmp(eo.path, "-") == 0 || strcmp(b->out.path, "-") == 0 ||
+	    strcmp(eo.path, b->out.path) == 0)
+		return cli_usage_error("bake", "'%s': --error-out needs a file of its own",
+				       eo.path);
+	int rc = cli_output_check_file(&eo, "bake");
+	b->error_format = eo.format;
 	return rc;
 }
 
@@ -275,6 +499,18 @@ static int run_bake(int argc, char **argv)
 		return cli_usage_error("bake", "bake: no scene given");
 	int rc = cli_output_check(&b.out, "bake", 1);
 	if (rc)
+		return rc;
+	if (b.shards && (b.noise > 0 || b.seconds > 0))
+		return cli_usage_error("bake", "--shard takes a fixed --spp: --noise and "
+				       "--time stop at other samples on each machine");
+	if (b.shards && (b.out.format != EM_FORMAT_EXR || b.out.to == EM_LAYOUT_FACES))
+		return cli_usage_error("bake", "'%s': a shard is one OpenEXR file", b.out.path);
+	if (b.shards > (b.bo.spp ? b.bo.spp : b.bo.shade == EM_SHADE_PATH ? 16 : 4))
+		return cli_usage_error("bake", "'%ld/%ld': more shards than samples per "
+				       "texel", b.shard, b.shards);
+	if (b.shards)
+		b.out.wo.exr_float = true; /* a merge must not add half's rounding */
+	if (b.error_out && (rc = check_error_out(&b)))
 		return rc;
 	return run(&b);
 }

@@ -310,29 +310,50 @@ static int save(const struct cli_output *o, const char *path,
 	return EM_EXIT_OK;
 }
 
-int cli_output_write(const struct cli_output *o, const char *path,
-		     const struct em_source *src, const struct em_layout_geom *g,
-		     const struct em_resample_opts *ro, double *resample_s)
+/* Rows y0 + ... of a producer of the whole target: one face's file. */
+struct part_rows {
+	const struct em_rows *whole;
+	int y0;
+};
+
+static const float *part_get(void *ctx, int y0, int n, float *scratch, enum em_err *err)
+{
+	const struct part_rows *p = ctx;
+	return p->whole->get(p->whole->ctx, p->y0 + y0, n, scratch, err);
+}
+
+/* The files of target g (six for faces), their rows from src resampled
+ * (whole NULL) or from whole, the rows of the whole target. */
+static int write_target(const struct cli_output *o, const char *path,
+			const struct em_source *src, const struct em_layout_geom *g,
+			const struct em_resample_opts *ro, const struct em_rows *whole,
+			double *resample_s)
 {
 	int rc = EM_EXIT_OK, files = g->layout == EM_LAYOUT_FACES ? 6 : 1;
 	*resample_s = 0.0;
 	for (int f = 0; f < files && rc == EM_EXIT_OK; f++) {
 		char file[4096];
-		struct em_resample_stream *st;
+		struct em_resample_stream *st = NULL;
 		int h = files == 6 ? g->size : g->height;
-		if (em_resample_stream_open(&st, src, g, ro, f * h, h) != EM_OK) {
+		struct em_rows rows;
+		struct part_rows part = { whole, f * h };
+		if (whole) {
+			rows = (struct em_rows){ g->width, h, part_get, &part };
+		} else if (em_resample_stream_open(&st, src, g, ro, f * h, h) != EM_OK) {
 			em_error("'%s': %s", path, em_err_str(EM_ERR_NOMEM));
 			rc = EM_EXIT_FAIL;
 			break;
+		} else {
+			rows = (struct em_rows){ g->width, h, em_resample_stream_get, st };
 		}
-		struct em_rows rows = { g->width, h, em_resample_stream_get, st };
 		if (files == 6)
 			cli_path_subst(file, sizeof file, path, 's',
 				       em_face_token(o->face_names, f));
 		else
 			snprintf(file, sizeof file, "%s", path);
 		rc = save(o, file, &rows, files == 6);
-		*resample_s += em_resample_stream_seconds(st);
+		if (st)
+			*resample_s += em_resample_stream_seconds(st);
 		em_resample_stream_close(st);
 	}
 	/* The six faces replace their targets together, once all are
@@ -348,4 +369,18 @@ int cli_output_write(const struct cli_output *o, const char *path,
 			rc = cli_diag_error(&d, path, e);
 	}
 	return rc;
+}
+
+int cli_output_write(const struct cli_output *o, const char *path,
+		     const struct em_source *src, const struct em_layout_geom *g,
+		     const struct em_resample_opts *ro, double *resample_s)
+{
+	return write_target(o, path, src, g, ro, NULL, resample_s);
+}
+
+int cli_output_write_rows(const struct cli_output *o, const char *path,
+			  const struct em_layout_geom *g, const struct em_rows *whole)
+{
+	double unused;
+	return write_target(o, path, NULL, g, NULL, whole, &unused);
 }

@@ -304,6 +304,9 @@ void read_image(In &raw, MemIn *mem, int64_t file_size,
 			hdr.findTypedAttribute<Imf::StringAttribute>("envmapLayout");
 		em_meta_set(meta->layout, sizeof meta->layout,
 			    lay ? lay->value().c_str() : "");
+		const Imf::StringAttribute *bake =
+			hdr.findTypedAttribute<Imf::StringAttribute>("envmapBake");
+		em_meta_set(meta->bake, sizeof meta->bake, bake ? bake->value().c_str() : "");
 		meta->exr_envmap = -1;
 		if (Imf::hasEnvmap(hdr)) {
 			int e = (int)Imf::envmap(hdr);
@@ -427,7 +430,7 @@ const char *const RGBA_NAMES[4] = {"R", "G", "B", "A"};
 
 void write_image(Out &raw, const struct em_rows *img, bool alpha,
 		 bool as_float, Imf::Compression comp, const char *layout,
-		 int envmap, int threads, long *clamped)
+		 const char *bake, int envmap, int threads, long *clamped)
 {
 	const int w = img->width, h = img->height, nch = alpha ? 4 : 3;
 	Imf::Header hdr(w, h);
@@ -437,6 +440,8 @@ void write_image(Out &raw, const struct em_rows *img, bool alpha,
 		hdr.channels().insert(RGBA_NAMES[c], Imf::Channel(type));
 	if (layout)
 		hdr.insert("envmapLayout", Imf::StringAttribute(layout));
+	if (bake)
+		hdr.insert("envmapBake", Imf::StringAttribute(bake));
 	if (envmap == Imf::ENVMAP_LATLONG || envmap == Imf::ENVMAP_CUBE)
 		Imf::addEnvmap(hdr, (Imf::Envmap)envmap);
 
@@ -508,7 +513,7 @@ extern "C" enum em_err em_exr_write_rows(FILE *f, const struct em_rows *img,
 		em_detail(detail, detail_len, "unknown compression %ld", (long)craw);
 		return EM_ERR_INVALID;
 	}
-	const char *layout = o ? o->layout : nullptr;
+	const char *layout = o ? o->layout : nullptr, *bake = o ? o->bake : nullptr;
 	int envmap = o ? o->exr_envmap : -1;
 
 	std::unique_ptr<FileOut> file;
@@ -521,7 +526,7 @@ extern "C" enum em_err em_exr_write_rows(FILE *f, const struct em_rows *img,
 		Out &raw = file ? (Out &)*file : (Out &)*mem;
 		/* OutputFile's destructor writes the offset table and swallows
 		 * its errors: the stream's record tells */
-		write_image(raw, img, alpha, as_float, comp, layout, envmap, threads,
+		write_image(raw, img, alpha, as_float, comp, layout, bake, envmap, threads,
 			    clamped);
 		if (file && file->error())
 			err = file->error();

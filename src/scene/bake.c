@@ -1,7 +1,7 @@
 /* bake.c: a scene as a radiance source: setup (BVH, textures, the light
  * list) and the source itself. Primary rays of a batch (the texels of a
  * tile, all from the probe point) go to Embree as coherent packets; the
- * integrands are in shade.c. */
+ * integrands are in shade.c; the record of a bake is in bake_meta.c. */
 #include <math.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -98,7 +98,7 @@ static struct tex *tex_load(const char *path, int64_t cap, struct em_diag *d)
 enum { BATCH = 64 };
 
 static void shade_batch(const struct em_bake *b, int n, const struct em_vec3 *dirs,
-			float *rgba)
+			const uint64_t *keys, const uint32_t *index, double *rgb)
 {
 	struct em_ray rays[BATCH] = { 0 }; /* GCC cannot see n <= BATCH */
 	struct em_hit hits[BATCH];
@@ -112,15 +112,11 @@ static void shade_batch(const struct em_bake *b, int n, const struct em_vec3 *di
 	}
 	em_scene_intersect(b->scene, n, rays, hits, true);
 	for (int i = 0; i < n; i++) {
-		double L[3] = { 0, 0, 0 };
-		float *o = rgba + 4 * i;
-		o[3] = 1.0f;
+		double *L = rgb + 3 * i;
+		L[0] = L[1] = L[2] = 0;
 		if (b->o.shade == EM_SHADE_PATH) {
-			uint32_t bits[3];
-			memcpy(bits, rays[i].dir, sizeof bits);
-			uint64_t key = ((uint64_t)bits[0] << 32 | bits[1]) ^
-				       (uint64_t)bits[2] * 0x9e3779b97f4a7c15u;
-			em_shade_path(b, &rays[i], &hits[i], key, 0, EM_BAKE_QMC_DIM, L, &count);
+			em_shade_path(b, &rays[i], &hits[i], keys[i], index[i], EM_BAKE_QMC_DIM,
+				      L, &count);
 		} else if (isinf(hits[i].t)) {
 			if (b->o.shade == EM_SHADE_ALBEDO)
 				em_shade_background(b, dirs[i], L);
@@ -135,25 +131,21 @@ static void shade_batch(const struct em_bake *b, int n, const struct em_vec3 *di
 				       : b->o.shade == EM_SHADE_NORMAL ? nrm[k]
 				       : (double)hits[i].t;
 		}
-		for (int k = 0; k < 3; k++)
-			o[k] = (float)L[k];
 	}
 	atomic_fetch_add_explicit(&b->count->rays, count, memory_order_relaxed);
 	atomic_fetch_add_explicit(&b->count->primary, (uint64_t)n, memory_order_relaxed);
 }
 
 static void bake_radiance(const void *ctx, int n, const struct em_vec3 *dirs,
-			  const float *fp, float *rgba, float *res)
+			  const uint64_t *keys, const uint32_t *index, double *rgb)
 {
 	const struct em_bake *b = ctx;
-	(void)fp;
-	for (int i = 0; res && i < n; i++)
-		res[i] = 0.0f; /* no resolution: the resampler's spp decides */
 	for (int i = 0; i < n; i += BATCH)
-		shade_batch(b, n - i < BATCH ? n - i : BATCH, dirs + i, rgba + 4 * i);
+		shade_batch(b, n - i < BATCH ? n - i : BATCH, dirs + i, keys + i, index + i,
+			    rgb + 3 * i);
 }
 
-void em_bake_source(const struct em_bake *b, struct em_source *src)
+void em_bake_source(const struct em_bake *b, struct em_keyed_source *src)
 {
 	src->radiance = bake_radiance;
 	src->ctx = b;
@@ -174,12 +166,12 @@ void em_bake_trace(const struct em_bake *b, struct em_vec3 org, struct em_vec3 d
 	atomic_fetch_add_explicit(&b->count->rays, count, memory_order_relaxed);
 }
 
-void em_bake_resample_opts(const struct em_bake *b, struct em_resample_opts *ro)
+void em_bake_progressive_opts(const struct em_bake *b, struct em_progressive_opts *po)
 {
-	em_resample_opts_init(ro);
-	ro->filter = EM_FILTER_BILINEAR;
-	ro->spp = b->o.spp ? b->o.spp : b->o.shade == EM_SHADE_PATH ? 16 : 4;
-	ro->seed = b->o.seed + 1 ? b->o.seed + 1 : 1;
+	em_progressive_opts_init(po);
+	po->spp = (uint32_t)(b->o.spp ? b->o.spp : b->o.shade == EM_SHADE_PATH ? 16 : 4);
+	po->seed = b->o.seed;
+	po->centre = po->spp == 1;
 }
 
 struct em_vec3 em_bake_origin(const struct em_bake *b)

@@ -1,0 +1,300 @@
+/* progressive.c: the per-texel sample driver (progressive.h): passes over
+ * tiles of a row's texels (OpenMP), each drawing a texel's next samples
+ * in index order into its double accumulators. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "envmap/clock.h"
+#include "envmap/progressive.h"
+#include "envmap/qmc.h"
+
+enum {
+	TILE = 64,   /* texels of a row per task */
+	BATCH = 256, /* samples per source call (the bake splits them into
+		      * its 64-ray packets) */
+};
+
+/* Per texel: sums of RGB, of their squares and of luminance squared;
+ * samples drawn and samples that had a direction. */
+struct acc {
+	double s[3], q[3], yq;
+	uint32_t drawn, n;
+	bool done;
+};
+
+struct tile_work {
+	struct em_vec3 centre[TILE];
+	bool ok[TILE];
+	struct em_vec3 dirs[BATCH];
+	uint64_t keys[BATCH];
+	uint32_t index[BATCH];
+	int texel[BATCH]; /* which of the tile's texels */
+	double rgb[3 * BATCH];
+};
+
+void em_progressive_opts_init(struct em_progressive_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->spp = 1;
+	o->scale = 1.0f;
+}
+
+/* Rec. 709 luminance: what --noise measures. */
+static double luma(const double c[3])
+{
+	return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+}
+
+uint64_t em_progressive_key(uint64_t seed, int col, int row, int width)
+{
+	/* murmur3's finaliser over seed and texel index */
+	uint64_t z = seed * 0xd6e8feb86659fd93u + ((uint64_t)row * (uint64_t)width + (uint64_t)col);
+	for (int i = 0; i < 2; i++) {
+		z ^= z >> 33;
+		z *= i ? 0xc4ceb9fe1a85ec53u : 0xff51afd7ed558ccdu;
+	}
+	return z ^ (z >> 33);
+}
+
+/* Sample i's direction in texel (col, row), false when it has none. */
+static bool sample_dir(const struct em_layout_geom *g, const struct em_progressive_opts *o,
+		       uint64_t key, uint32_t i, int col, int row, struct em_vec3 *d)
+{
+	double u[2] = { 0.5, 0.5 };
+	if (!o->centre)
+		em_qmc_2d(key, i, 0, u);
+	return em_layout_pos_to_dir(g, col + u[0], row + u[1], d);
+}
+
+uint32_t em_progressive_valid(const struct em_layout_geom *g,
+			      const struct em_progressive_opts *o, int col, int row,
+			      uint32_t first, uint32_t n)
+{
+	struct em_vec3 d;
+	if (!em_layout_texel_to_dir(g, col, row, &d))
+		return 0;
+	if (!em_layout_has_empty_texels(g->layout))
+		return n; /* every position has a direction */
+	uint64_t key = em_progressive_key(o->seed, col, row, g->width);
+	uint32_t v = 0;
+	for (uint32_t i = 0; i < n; i++)
+		v += sample_dir(g, o, key, first + i, col, row, &d);
+	return v;
+}
+
+double em_progressive_rse(double s, double q, uint32_t n)
+{
+	if (s == 0 && q == 0)
+		return 0;
+	if (n < 2)
+		return (double)INFINITY;
+	double m = s / n, var = fmax(0.0, (q - s * m) / (n - 1));
+	if (var == 0)
+		return 0;
+	return m > 0 ? sqrt(var / n) / m : (double)INFINITY;
+}
+
+/* Adds the batch's samples to their texels' sums, in order. */
+static void add_batch(const struct em_keyed_source *src, struct tile_work *w, int nb,
+		      struct acc *a)
+{
+	if (nb == 0)
+		return;
+	src->radiance(src->ctx, nb, w->dirs, w->keys, w->index, w->rgb);
+	for (int k = 0; k < nb; k++) {
+		struct acc *t = a + w->texel[k];
+		const double *c = w->rgb + 3 * k;
+		double y = luma(c);
+		for (int ch = 0; ch < 3; ch++) {
+			t->s[ch] += c[ch];
+			t->q[ch] += c[ch] * c[ch];
+		}
+		t->yq += y * y;
+		t->n++;
+	}
+}
+
+/* Takes the tile's texels (acc a, texel col0 .. col0 + n - 1 of row) to
+ * `target` samples each; returns the samples drawn. */
+static uint64_t do_tile(const struct em_keyed_source *src, const struct em_layout_geom *g,
+			const struct em_progressive_opts *o, struct tile_work *w,
+			struct acc *a, int row, int col0, int n, uint32_t target)
+{
+	em_layout_texel_row(g, col0, row, n, w->centre, NULL, w->ok);
+	int nb = 0;
+	uint64_t drawn = 0;
+	for (int c = 0; c < n; c++) {
+		struct acc *t = a + c;
+		if (!w->ok[c] || t->done)
+			continue;
+		uint64_t key = em_progressive_key(o->seed, col0 + c, row, g->width);
+		for (; t->drawn < target; t->drawn++, drawn++) {
+			uint32_t i = o->first + t->drawn;
+			struct em_vec3 d = w->centre[c];
+			if (!o->centre && !sample_dir(g, o, key, i, col0 + c, row, &d))
+				continue;
+			if (nb == BATCH) {
+				add_batch(src, w, nb, a);
+				nb = 0;
+			}
+			w->dirs[nb] = d;
+			w->keys[nb] = key;
+			w->index[nb] = i;
+			w->texel[nb++] = c;
+		}
+	}
+	add_batch(src, w, nb, a);
+	return drawn;
+}
+
+/* One pass over the rows' tiles (acc: the rows' accumulators), each
+ * texel to `target` samples; false when the deadline came first. */
+static bool pass(const struct em_keyed_source *src, const struct em_layout_geom *g,
+		 const struct em_progressive_opts *o, struct acc *acc, int y0, int nrows,
+		 uint32_t target, double deadline, bool *nomem)
+{
+	int tiles_x = (g->width + TILE - 1) / TILE;
+	long total = (long)tiles_x * nrows;
+	bool late = false;
+	#pragma omp parallel
+	{
+		struct tile_work *w = malloc(sizeof *w);
+		if (!w) {
+			#pragma omp atomic write
+			*nomem = true;
+		}
+		#pragma omp for schedule(dynamic, 1)
+		for (long t = 0; t < total; t++) {
+			bool stop;
+			#pragma omp atomic read
+			stop = late;
+			if (!w || stop)
+				continue;
+			if (deadline > 0 && em_clock_now() >= deadline) {
+				#pragma omp atomic write
+				late = true;
+				continue;
+			}
+			int r = (int)(t / tiles_x), c0 = (int)(t % tiles_x) * TILE;
+			int n = g->width - c0 < TILE ? g->width - c0 : TILE;
+			uint64_t d = do_tile(src, g, o, w, acc + (size_t)r * g->width + c0,
+					     y0 + r, c0, n, target);
+			if (o->progress)
+				atomic_fetch_add_explicit(&o->progress->done, d,
+							  memory_order_relaxed);
+		}
+		free(w);
+	}
+	return !late;
+}
+
+/* The adaptive check after a pass: a texel stops when its error and its
+ * row neighbours' are within o->noise (as Cycles dilates the texels not
+ * converged: an edge only one texel saw in its first samples still
+ * keeps its neighbourhood going). Rows only, so that rows stay
+ * independent. Returns whether any texel goes on. */
+static bool converge(const struct em_progressive_opts *o, struct acc *acc, int width,
+		     int nrows, bool *ok)
+{
+	bool more = false;
+	for (int r = 0; r < nrows; r++) {
+		struct acc *a = acc + (size_t)r * width;
+		for (int c = 0; c < width; c++)
+			ok[c] = a[c].done ||
+				em_progressive_rse(luma(a[c].s), a[c].yq, a[c].n) <= o->noise;
+		for (int c = 0; c < width; c++) {
+			a[c].done = ok[c] && (c == 0 || ok[c - 1]) && (c == width - 1 || ok[c + 1]);
+			more |= !a[c].done;
+		}
+	}
+	return more;
+}
+
+/* The texels' means, errors and counts from their sums. */
+static void finish(const struct em_progressive_opts *o, const struct acc *acc, size_t ntex, float *mean, float *error,
+		   struct em_progressive_stats *st)
+{
+	double k = (double)o->scale;
+	memset(mean, 0, ntex * 4 * sizeof *mean);
+	if (error)
+		memset(error, 0, ntex * 4 * sizeof *error);
+	for (size_t i = 0; i < ntex; i++) {
+		const struct acc *t = acc + i;
+		float *m = mean + 4 * i, *e = error ? error + 4 * i : NULL;
+		if (t->drawn) {
+			st->spp_min = !st->texels || t->drawn < st->spp_min ? t->drawn : st->spp_min;
+			st->spp_max = t->drawn > st->spp_max ? t->drawn : st->spp_max;
+			st->texels++;
+			st->samples += t->drawn;
+		}
+		if (!t->n)
+			continue; /* zero: no direction */
+		for (int ch = 0; ch < 3; ch++) {
+			double mu = t->s[ch] / t->n;
+			m[ch] = (float)(mu * k);
+			if (e && t->n > 1) {
+				double var = fmax(0.0, (t->q[ch] - t->s[ch] * mu) / (t->n - 1));
+				e[ch] = (float)(sqrt(var / t->n) * k);
+			}
+		}
+		m[3] = 1.0f;
+		if (e)
+			e[3] = 1.0f;
+	}
+}
+
+enum em_err em_progressive_rows(const struct em_keyed_source *src,
+				const struct em_layout_geom *g,
+				const struct em_progressive_opts *o, int y0, int n,
+				float *mean, float *error, struct em_progressive_stats *st)
+{
+	if (o->spp < 1)
+		return EM_ERR_INVALID;
+	size_t ntex = (size_t)g->width * (size_t)n;
+	struct acc *acc = calloc(ntex, sizeof *acc);
+	bool *ok = malloc((size_t)g->width * sizeof *ok);
+	if (!acc || !ok) {
+		free(acc);
+		free(ok);
+		return EM_ERR_NOMEM;
+	}
+	uint32_t min = o->min_spp ? o->min_spp : EM_PROGRESSIVE_MIN_SPP;
+	uint32_t target = o->noise > 0 ? min : o->seconds > 0 ? 1 : o->spp;
+	double deadline = o->seconds > 0 ? em_clock_now() + o->seconds : 0;
+	bool nomem = false, late = false;
+	int passes = 0;
+	for (;;) {
+		target = target < o->spp ? target : o->spp;
+		passes++;
+		/* the first pass is whole: every texel gets a sample */
+		if (!pass(src, g, o, acc, y0, n, target, passes > 1 ? deadline : 0, &nomem)) {
+			late = true;
+			break;
+		}
+		if (nomem || target == o->spp ||
+		    (o->noise > 0 && !converge(o, acc, g->width, n, ok)))
+			break;
+		target = target > o->spp / 2 ? o->spp : 2 * target;
+	}
+	if (!nomem) {
+		finish(o, acc, ntex, mean, error, st);
+		st->passes = passes > st->passes ? passes : st->passes;
+		st->out_of_time |= late;
+	}
+	free(acc);
+	free(ok);
+	return nomem ? EM_ERR_NOMEM : EM_OK;
+}
+
+uint64_t em_progressive_total(const struct em_layout_geom *g,
+			      const struct em_progressive_opts *o)
+{
+	uint64_t texels = 0;
+	for (int row = 0; row < g->height; row++)
+		for (int col = 0; col < g->width; col++) {
+			struct em_vec3 d;
+			texels += em_layout_texel_to_dir(g, col, row, &d);
+		}
+	return texels * o->spp;
+}
