@@ -2,6 +2,7 @@
  * sample driver), its texture warnings in a struct em_diag, its ray
  * counters through the const source context, and the record of a bake
  * (em_bake_meta). */
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -245,6 +246,76 @@ static void bake_source__counts_rays_through_const_ctx(void **state)
 	unload(&s);
 }
 
+/* A path bake into a sphere map of size 16 with po. */
+static void bake_rows(struct em_bake *b, const struct em_progressive_opts *po, float *px)
+{
+	struct em_keyed_source src;
+	struct em_layout_geom g;
+	struct em_progressive_stats st;
+	memset(&st, 0, sizeof st);
+	em_bake_source(b, &src);
+	assert_int_equal(em_layout_geom_init(&g, EM_LAYOUT_SPHERE, 16), EM_OK);
+	assert_int_equal(em_progressive_rows(&src, &g, po, 0, g.height, px, NULL, &st), EM_OK);
+}
+
+/* Path tracing: one thread or two give the same bits; 2 and 3 shards
+ * combined give the one run within 1e-5 relative (a sphere map, whose
+ * rim texels lose samples off the disc). */
+static void bake_path__threads_and_shards__one_run(void **state)
+{
+	(void)state;
+	static struct scene s;
+	load(&s, 0, "");
+	struct em_bake_opts o;
+	em_bake_opts_init(&o);
+	o.origin = em_vec3(0, 0, 0);
+	o.origin_set = true;
+	o.background[0] = o.background[1] = o.background[2] = 0.5f;
+	o.spp = 12;
+	struct em_progressive_opts po;
+	struct em_bake *b = create(&s, &o, &po);
+	struct em_layout_geom g;
+	assert_int_equal(em_layout_geom_init(&g, EM_LAYOUT_SPHERE, 16), EM_OK);
+	size_t nf = 4 * (size_t)g.width * g.height;
+	float *one = calloc(nf, sizeof *one), *two = calloc(nf, sizeof *two);
+	float *part[3] = { calloc(nf, sizeof(float)), calloc(nf, sizeof(float)),
+			   calloc(nf, sizeof(float)) };
+	assert_non_null(one);
+	assert_non_null(two);
+	omp_set_num_threads(1);
+	bake_rows(b, &po, one);
+	omp_set_num_threads(2);
+	bake_rows(b, &po, two);
+	assert_memory_equal(one, two, nf * sizeof *one);
+	for (uint32_t n = 2; n <= 3; n++) {
+		uint32_t first[3], count[3];
+		struct em_progressive_opts ps = po;
+		for (uint32_t k = 0; k < n; k++) {
+			assert_non_null(part[k]);
+			first[k] = 12 * k / n;
+			count[k] = 12 * (k + 1) / n - first[k];
+			ps.first = first[k];
+			ps.spp = count[k];
+			bake_rows(b, &ps, part[k]);
+		}
+		em_progressive_combine(&g, &po, (int)n, first, count,
+				       (const float *const *)part, two);
+		double worst = 0;
+		for (size_t i = 0; i < nf; i++)
+			if (one[i] != 0)
+				worst = fmax(worst, fabs((double)two[i] / (double)one[i] - 1));
+			else
+				assert_true(two[i] == 0);
+		assert_true(worst <= 1e-5);
+	}
+	for (int k = 0; k < 3; k++)
+		free(part[k]);
+	free(one);
+	free(two);
+	em_bake_free(b);
+	unload(&s);
+}
+
 /* The record: text round trip, the keys a merge compares, bad words. */
 static void bake_meta__parse_format_mismatch(void **state)
 {
@@ -329,6 +400,7 @@ int main(void)
 		cmocka_unit_test(bake_create__bad_options__refused_with_the_rule),
 		cmocka_unit_test(bake_progressive_opts__defaults_resolved),
 		cmocka_unit_test(bake_source__counts_rays_through_const_ctx),
+		cmocka_unit_test(bake_path__threads_and_shards__one_run),
 		cmocka_unit_test(bake_meta__parse_format_mismatch),
 		cmocka_unit_test(bake_describe__scene_hash_follows_content),
 	};

@@ -96,6 +96,15 @@ uint64_t em_progressive_key(uint64_t seed, int col, int row, int width);
 uint32_t em_progressive_valid(const struct em_layout_geom *g,
 			      const struct em_progressive_opts *o, int col, int row,
 			      uint32_t first, uint32_t n);
+/* Texel by texel, the means of n runs over disjoint sample ranges of one
+ * target (shards: run k drew o's samples first[k] .. first[k] +
+ * count[k] - 1, o otherwise the same), weighed by the samples each drew
+ * there (em_progressive_valid): what one run of them all gives, to float
+ * rounding. in[k] and out: g's RGBA texels; out may be in[0]. */
+void em_progressive_combine(const struct em_layout_geom *g,
+			    const struct em_progressive_opts *o, int n,
+			    const uint32_t *first, const uint32_t *count,
+			    const float *const *in, float *out);
 /* The relative standard error of a mean of n samples of luminance with
  * sum s and sum of squares q: sqrt(var / n) / mean, var the unbiased
  * sample variance; 0 when every sample is 0, infinite below 2 samples or

@@ -14,6 +14,7 @@ const struct cli_command *const cli_commands[] = {
 	&cli_cmd_prefilter,
 	&cli_cmd_sh,
 	&cli_cmd_dfg,
+	&cli_cmd_merge,
 	NULL,
 };
 

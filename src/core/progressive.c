@@ -298,3 +298,25 @@ uint64_t em_progressive_total(const struct em_layout_geom *g,
 		}
 	return texels * o->spp;
 }
+
+void em_progressive_combine(const struct em_layout_geom *g,
+			    const struct em_progressive_opts *o, int n,
+			    const uint32_t *first, const uint32_t *count,
+			    const float *const *in, float *out)
+{
+	#pragma omp parallel for schedule(dynamic, 4)
+	for (int row = 0; row < g->height; row++)
+		for (int col = 0; col < g->width; col++) {
+			size_t at = 4 * ((size_t)row * g->width + col);
+			double sum[3] = { 0, 0, 0 }, w = 0;
+			for (int k = 0; k < n; k++) {
+				double v = em_progressive_valid(g, o, col, row, first[k], count[k]);
+				for (int c = 0; c < 3; c++)
+					sum[c] += v * (double)in[k][at + c];
+				w += v;
+			}
+			for (int c = 0; c < 3; c++)
+				out[at + c] = w > 0 ? (float)(sum[c] / w) : 0.0f;
+			out[at + 3] = w > 0 ? 1.0f : 0.0f;
+		}
+}
