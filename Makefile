@@ -123,7 +123,7 @@ lint-man: | deps
 # plain driver; make fuzz runs them under libFuzzer (clang) for
 # FUZZ_SECONDS each, adding what it finds to build/libfuzzer/corpus and
 # crashes to tests/crashers/NAME/.
-FUZZ_TARGETS := obj mtl png hdr ldr exr layout vectors options ktx2 ktx dds
+FUZZ_TARGETS := obj mtl png hdr ldr exr layout vectors options ktx2 ktx dds bakemeta
 FUZZ_SECONDS ?= 60
 FUZZ_REPLAY := $(patsubst %,$(BUILD)/fuzz/replay_%,$(FUZZ_TARGETS))
 
