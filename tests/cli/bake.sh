@@ -4,8 +4,9 @@
 # tests/cli/bake.sh: end-to-end tests of envmap bake (issue 4): albedo in
 # every layout of scenes/lecture-room.obj, cross against sphere, the
 # furnace test, an analytic direct-light case, determinism across thread
-# counts, the normal and distance AOVs, bad scenes and usage errors, and
-# backgrounds (a colour and an HDRI).
+# counts, the normal and distance AOVs, bad scenes and usage errors,
+# backgrounds (a colour and an HDRI), and the budgets of issue 9
+# (--noise, --time, --error-out, progress; shards: shard.sh).
 #
 #   sh tests/cli/bake.sh [-v] PATH/TO/envmap
 #
@@ -557,6 +558,90 @@ must bake "$T/speck.obj" --origin 0,0,0 --background "$CITY" --background-from l
 why=$setup
 cmp -s "$T/bgm.exr" "$T/bgm2.exr" || why="$why; --background-from latlong changes the bake"
 result background-map-from "$why"
+
+# ==== 9. budgets: --noise, --time, --error-out, progress ====
+# --error-out against the closed form: on hcross 15 the texel along
+# 0.8,0.6,0 straddles the edge of the red wall (G 0.125) and the white
+# ceiling (G 0.875); its 64 samples, a share p on the ceiling (from the
+# mean), have the standard error 0.75 sqrt(p (1 - p) / 63); a texel on
+# the wall alone has none.
+setup=
+must bake "$ROOM" --shade albedo --to hcross --size 15 --spp 64 $F --error-out "$T/err.exr" \
+	-o "$T/errm.exr"
+s0=$setup
+rgb "$T/errm.exr" 0.8,0.6,0 $NEAR
+g=$(echo "$rgb" | awk '{ print $2 }')
+want=$(awk -v g="${g:-0}" 'BEGIN { p = (g - 0.125) / 0.75; e = 0.75 * sqrt(p * (1 - p) / 63)
+	printf "%.6g", e }')
+rgb "$T/err.exr" 0.8,0.6,0 $NEAR
+note "error of the edge texel: $rgb (closed form G $want, mean G $g)"
+got=$(echo "$rgb" | awk '{ print $2 }')
+why=$setup
+true_that "${got:-0} > 0 && ${got:-0} >= $want * 0.9999 && ${got:-0} <= $want * 1.0001" ||
+	why="$why; error G ${got:-?}, want $want"
+result error-out-edge-closed-form "$why"
+setup=$s0
+rgb "$T/err.exr" 1,0,0 $NEAR
+expect_rgb error-out-flat-zero "$rgb" "0 0 0"
+run info --json "$T/err.exr"
+why=
+[ "$(jget layout "$T/out")" = hcross ] || why="$why; error image layout $(show "$T/out")"
+result error-out-same-layout "$why"
+# --noise: flat albedo texels (no variance) stop after the 16 samples of
+# the first check, edges go to --spp
+run bake "$ROOM" --shade albedo --to hcross --size 16 --spp 1024 --noise 0.01 --stats -o "$T/n.exr"
+why=
+[ "$rc" = 0 ] || why="$why; exit $rc: $(show "$T/err")"
+spp=$(sed -n 's/.*, spp \([0-9]*\)\.\.\([0-9]*\) (mean \([0-9.]*\).*/\1 \2 \3/p' "$T/err")
+note "--noise 0.01, albedo: spp min max mean: $spp"
+set -- $spp
+[ "${1-}" = 16 ] && [ "${2-}" = 1024 ] && true_that "${3:-1e9} < 200" ||
+	why="$why; spp min, max, mean '$spp', want 16, 1024, < 200"
+result noise-flat-stops-edges-go-on "$why"
+# ... and path: the error reached, from two seeds' estimates (each texel
+# the difference of two, its variance twice the square of each's error),
+# within the target. Measured 0.0405 against 0.05.
+setup=
+must bake "$ROOM" --to latlong --size 8 --spp 4096 --noise 0.05 --seed 1 $F -o "$T/ns1.exr" &&
+	must bake "$ROOM" --to latlong --size 8 --spp 4096 --noise 0.05 --seed 2 $F -o "$T/ns2.exr"
+awk 'BEGIN { n = 400; for (i = 0; i < n; i++) { z = 1 - (2 * i + 1) / n
+	r = sqrt(1 - z * z); p = i * 2.39996322972865332
+	printf "%.6f %.6f %.6f\n", r * cos(p), z, r * sin(p) } }' >"$T/dirs"
+"$BIN" lookup "$T/ns1.exr" --filter nearest <"$T/dirs" >"$T/l1" 2>/dev/null
+"$BIN" lookup "$T/ns2.exr" --filter nearest <"$T/dirs" >"$T/l2" 2>/dev/null
+rse=$(paste "$T/l1" "$T/l2" | awk -F '\t' '{ a = 0.2126 * $6 + 0.7152 * $7 + 0.0722 * $8
+	b = 0.2126 * $15 + 0.7152 * $16 + 0.0722 * $17; if (a + b <= 0) next
+	d = 2 * (a - b) / (a + b); s += d * d / 2; n++ } END { if (n) printf "%.4g", sqrt(s / n) }')
+note "--noise 0.05, path: relative error reached $rse"
+why=$setup
+true_that "${rse:-1} <= 0.05 && ${rse:-0} > 0.005" || why="$why; relative error ${rse:-?}, want <= 0.05"
+result noise-error-within-target "$why"
+# --time: stops at the budget and writes what it reached
+run bake "$ROOM" --to latlong --size 16 --spp 1048576 --time 0.3 --stats -o "$T/t.exr"
+why=
+[ "$rc" = 0 ] || why="$why; exit $rc: $(show "$T/err")"
+[ -s "$T/t.exr" ] || why="$why; no output"
+grep -q "spp [1-9][0-9]*\.\.[0-9]* (mean [0-9.]*, out of time)" "$T/err" ||
+	why="$why; no spp reached in $(show "$T/err")"
+tr=$(sed -n 's/.*trace \([0-9.]*\) s.*/\1/p' "$T/err")
+true_that "${tr:-9} < 2" || why="$why; traced ${tr:-?} s for a 0.3 s budget"
+result time-budget "$why"
+# --progress into a file: whole lines, rising, the last 100% at the
+# run's rate
+run bake "$ROOM" --to latlong --size 16 --spp 64 --progress -o "$T/pg.exr"
+why=
+[ "$rc" = 0 ] || why="$why; exit $rc"
+tr -d '\n' <"$T/err" | grep -q "$(printf '\r')" && why="$why; a carriage return in $(show "$T/err")"
+awk '!/^envmap: bake: [0-9]+%  [0-9.]+ Mrays\/s  / { bad = 1 }
+	{ p = $3 + 0; if (p < last) bad = 1; last = p }
+	END { exit bad || last != 100 || $0 !~ / [0-9.]+ s$/ }' "$T/err" ||
+	why="$why; progress lines $(show "$T/err")"
+result progress-into-a-file "$why"
+usage_case usage-noise-negative "'-1'" "$ROOM" --noise -1 --to hcross -o "$T/u.exr"
+usage_case usage-noise-0 "'0'" "$ROOM" --noise 0 --to hcross -o "$T/u.exr"
+usage_case usage-time-0 "'0'" "$ROOM" --time 0 --to hcross -o "$T/u.exr"
+usage_case usage-time-nan "'nan'" "$ROOM" --time nan --to hcross -o "$T/u.exr"
+usage_case usage-error-out-same "own" "$ROOM" --error-out "$T/u.exr" --to hcross -o "$T/u.exr"
 
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
