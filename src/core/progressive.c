@@ -74,8 +74,8 @@ uint32_t em_progressive_valid(const struct em_layout_geom *g,
 	struct em_vec3 d;
 	if (!em_layout_texel_to_dir(g, col, row, &d))
 		return 0;
-	if (!em_layout_has_empty_texels(g->layout))
-		return n; /* every position has a direction */
+	if (o->centre || !em_layout_has_empty_texels(g->layout))
+		return n; /* the centre, or every position, has a direction */
 	uint64_t key = em_progressive_key(o->seed, col, row, g->width);
 	uint32_t v = 0;
 	for (uint32_t i = 0; i < n; i++)
