@@ -195,7 +195,8 @@ struct progress {
 static void progress_line(struct progress *p, double pct, double rate, const char *tail)
 {
 	if (p->tty)
-		fprintf(stderr, "\renvmap: bake: %3.0f%%  %.1f Mrays/s  %s   ", pct, rate / 1e6,
+		/* padded: a shorter line must cover the one before */
+		fprintf(stderr, "\renvmap: bake: %3.0f%%  %.1f Mrays/s  %-16s", pct, rate / 1e6,
 			tail);
 	else
 		fprintf(stderr, "envmap: bake: %.0f%%  %.1f Mrays/s  %s\n", pct, rate / 1e6, tail);
