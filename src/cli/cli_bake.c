@@ -4,14 +4,13 @@
  * (progressive.h): fixed, adaptive (--noise) or timed (--time) sample
  * counts, a shard of the sample range (--shard), progress on stderr. */
 #include <math.h>
-#include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_progress.h"
 #include "envmap/bake.h"
 #include "envmap/clock.h"
 
@@ -175,90 +174,9 @@ static int on_option(void *ctx, const struct cli_arg *a)
 	return cli_output_option(&b->out, "bake", a->id, arg);
 }
 
-/* Progress on stderr: a thread that looks at the driver's counter. On a
- * terminal one line rewritten in place; into a file or pipe a whole line
- * every STEP percent. The closing line (progress_end) is 100% and the
- * run's own rate. */
-enum { STEP = 5 };
-
-struct progress {
-	const struct em_bake *bake;
-	struct em_progress count;
-	double t0, seconds; /* start; the --time budget (0: none) */
-	bool tty, stop;
-	int step; /* the last STEP printed, into a file */
-	pthread_mutex_t mu;
-	pthread_cond_t cv;
-	pthread_t thread;
-};
-
-static void progress_line(struct progress *p, double pct, double rate, const char *tail)
+static uint64_t bake_rays(const void *ctx)
 {
-	if (p->tty)
-		/* padded: a shorter line must cover the one before */
-		fprintf(stderr, "\renvmap: bake: %3.0f%%  %.1f Mrays/s  %-16s", pct, rate / 1e6,
-			tail);
-	else
-		fprintf(stderr, "envmap: bake: %.0f%%  %.1f Mrays/s  %s\n", pct, rate / 1e6, tail);
-}
-
-static void *progress_main(void *arg)
-{
-	struct progress *p = arg;
-	pthread_mutex_lock(&p->mu);
-	while (!p->stop) {
-		struct timespec ts;
-		clock_gettime(CLOCK_REALTIME, &ts);
-		ts.tv_nsec += 250000000;
-		ts.tv_sec += ts.tv_nsec / 1000000000;
-		ts.tv_nsec %= 1000000000;
-		pthread_cond_timedwait(&p->cv, &p->mu, &ts);
-		if (p->stop)
-			break;
-		double total = (double)atomic_load(&p->count.total);
-		double dt = em_clock_now() - p->t0;
-		double done = total > 0 ? (double)atomic_load(&p->count.done) / total : 0;
-		if (p->seconds > 0)
-			done = fmax(done, dt / p->seconds);
-		done = fmin(done, 0.99); /* 100% is the end's */
-		double eta = done > 0 ? dt * (1 - done) / done : 0;
-		char tail[64];
-		snprintf(tail, sizeof tail, "ETA %.0f s", eta);
-		if (p->tty || (int)(100 * done) / STEP > p->step) {
-			p->step = (int)(100 * done) / STEP;
-			progress_line(p, p->tty ? 100 * done : STEP * p->step,
-				      (double)em_bake_rays(p->bake) / dt, tail);
-		}
-	}
-	pthread_mutex_unlock(&p->mu);
-	return NULL;
-}
-
-static bool progress_start(struct progress *p)
-{
-	p->step = 0;
-	p->stop = false;
-	pthread_mutex_init(&p->mu, NULL);
-	pthread_cond_init(&p->cv, NULL);
-	p->t0 = em_clock_now();
-	return pthread_create(&p->thread, NULL, progress_main, p) == 0;
-}
-
-/* Stops the thread and prints 100% with the rate over trace_s. */
-static void progress_end(struct progress *p, double trace_s)
-{
-	pthread_mutex_lock(&p->mu);
-	p->stop = true;
-	pthread_cond_signal(&p->cv);
-	pthread_mutex_unlock(&p->mu);
-	pthread_join(p->thread, NULL);
-	pthread_mutex_destroy(&p->mu);
-	pthread_cond_destroy(&p->cv);
-	char tail[64];
-	snprintf(tail, sizeof tail, "%.1f s", trace_s);
-	progress_line(p, 100, trace_s > 0 ? (double)em_bake_rays(p->bake) / trace_s : 0, tail);
-	if (p->tty)
-		fputs("\n", stderr);
+	return em_bake_rays(ctx);
 }
 
 /* The driver's rows for the writers: traced band by band as they are
@@ -317,7 +235,7 @@ static int describe(const struct bake *b, const struct em_bake *bk,
 		    const struct em_layout_geom *g, struct em_progressive_opts *po,
 		    char *buf, size_t n)
 {
-	static struct em_bake_meta m;
+	struct em_bake_meta m;
 	em_bake_meta_init(&m);
 	uint32_t spp = po->spp;
 	long k = b->shards ? b->shard : 1, nk = b->shards ? b->shards : 1;
@@ -397,7 +315,7 @@ static int run(struct bake *b)
 		rc = EM_EXIT_FAIL;
 		goto out;
 	}
-	static struct trace tr; /* big: the driver's options and images */
+	struct trace tr;
 	memset(&tr, 0, sizeof tr);
 	tr.g = &g;
 	em_bake_source(bk, &tr.src);
@@ -410,16 +328,18 @@ static int run(struct bake *b)
 	tr.po.noise = b->noise;
 	tr.po.seconds = b->seconds;
 	tr.po.scale = b->out.scale;
-	static struct progress pr;
+	struct cli_progress pr;
 	memset(&pr, 0, sizeof pr);
-	pr.bake = bk;
+	pr.what = "bake";
+	pr.rays = bake_rays;
+	pr.ctx = bk;
 	pr.seconds = b->seconds;
 	pr.tty = isatty(STDERR_FILENO);
 	tr.po.progress = &pr.count;
 	bool show = !b->out.quiet && (b->progress || pr.tty);
 	if (show) /* a pass over the target, only when shown */
 		atomic_store(&pr.count.total, em_progressive_total(&g, &tr.po));
-	bool started = show && progress_start(&pr);
+	bool started = show && cli_progress_start(&pr);
 	double t1 = em_clock_now();
 	enum em_err te = EM_OK;
 	if (b->error_out)
@@ -439,7 +359,7 @@ static int run(struct bake *b)
 	if (rc == EM_EXIT_OK)
 		rc = cli_output_write_rows(&b->out, b->out.path, &g, &rows);
 	if (started)
-		progress_end(&pr, tr.seconds);
+		cli_progress_end(&pr, tr.seconds);
 	if (rc == EM_EXIT_OK && b->error_out) {
 		struct cli_output eo = b->out;
 		eo.path = b->error_out;

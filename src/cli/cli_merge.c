@@ -218,8 +218,7 @@ static int run(struct merge *m)
 		return cli_usage_error("merge", "'%s': merge writes the shards' layout, %s",
 				       m->out.path, em_layout_name(g.layout));
 	/* the merged file's record: the whole range, mergeable again */
-	static struct em_bake_meta rec;
-	rec = m->s[0].rec;
+	struct em_bake_meta rec = m->s[0].rec;
 	char text[EM_META_BAKE];
 	if (em_bake_meta_set(&rec, "shard", "1/1") != EM_OK ||
 	    em_bake_meta_set(&rec, "samples", "0+%u", po.spp) != EM_OK ||
