@@ -211,22 +211,27 @@ static bool converge(const struct em_progressive_opts *o, struct acc *acc, int w
 	return more;
 }
 
-/* The texels' means, errors and counts from their sums. */
-static void finish(const struct em_progressive_opts *o, const struct acc *acc, size_t ntex, float *mean, float *error,
-		   struct em_progressive_stats *st)
+/* The texels' means, errors and counts from their sums (in parallel:
+ * the writer waits for them). */
+static void finish(const struct em_progressive_opts *o, const struct acc *acc,
+		   long ntex, float *mean, float *error, struct em_progressive_stats *st)
 {
 	double k = (double)o->scale;
-	memset(mean, 0, ntex * 4 * sizeof *mean);
-	if (error)
-		memset(error, 0, ntex * 4 * sizeof *error);
-	for (size_t i = 0; i < ntex; i++) {
+	uint64_t texels = 0, samples = 0;
+	uint32_t lo = UINT32_MAX, hi = 0;
+	#pragma omp parallel for schedule(static) reduction(+ : texels, samples) \
+		reduction(min : lo) reduction(max : hi)
+	for (long i = 0; i < ntex; i++) {
 		const struct acc *t = acc + i;
 		float *m = mean + 4 * i, *e = error ? error + 4 * i : NULL;
+		memset(m, 0, 4 * sizeof *m);
+		if (e)
+			memset(e, 0, 4 * sizeof *e);
 		if (t->drawn) {
-			st->spp_min = !st->texels || t->drawn < st->spp_min ? t->drawn : st->spp_min;
-			st->spp_max = t->drawn > st->spp_max ? t->drawn : st->spp_max;
-			st->texels++;
-			st->samples += t->drawn;
+			lo = t->drawn < lo ? t->drawn : lo;
+			hi = t->drawn > hi ? t->drawn : hi;
+			texels++;
+			samples += t->drawn;
 		}
 		if (!t->n)
 			continue; /* zero: no direction */
@@ -242,6 +247,12 @@ static void finish(const struct em_progressive_opts *o, const struct acc *acc, s
 		if (e)
 			e[3] = 1.0f;
 	}
+	if (texels) {
+		st->spp_min = !st->texels || lo < st->spp_min ? lo : st->spp_min;
+		st->spp_max = hi > st->spp_max ? hi : st->spp_max;
+	}
+	st->texels += texels;
+	st->samples += samples;
 }
 
 enum em_err em_progressive_rows(const struct em_keyed_source *src,
@@ -278,7 +289,7 @@ enum em_err em_progressive_rows(const struct em_keyed_source *src,
 		target = target > o->spp / 2 ? o->spp : 2 * target;
 	}
 	if (!nomem) {
-		finish(o, acc, ntex, mean, error, st);
+		finish(o, acc, (long)ntex, mean, error, st);
 		st->passes = passes > st->passes ? passes : st->passes;
 		st->out_of_time |= late;
 	}
