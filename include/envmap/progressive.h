@@ -4,10 +4,11 @@
  * of its sequence (qmc.h), so the source draws its own dimensions from
  * the same point. Texel (col, row)'s key is em_progressive_key(seed,
  * col, row, width); sample i's position in the texel (a box filter over
- * its footprint) is em_qmc_2d(key, i, 0). Each texel accumulates, in double and in index
- * order, the sum and sum of squares of its samples: the result is the
- * same bits with any number of threads and in any order of passes, and
- * disjoint index ranges (shards) combine by their sample counts. */
+ * its footprint) is em_qmc_2d(key, i, 0). Each texel accumulates, in
+ * double and in index order, the sum and sum of squares of its samples:
+ * the result is the same bits with any number of threads and in any
+ * order of passes, and disjoint index ranges (shards) combine by their
+ * sample counts. */
 #ifndef ENVMAP_PROGRESSIVE_H
 #define ENVMAP_PROGRESSIVE_H
 
