@@ -26,7 +26,8 @@ static const struct cli_opt bake_opts[] = {
 	{ "shade", 0, "S", "path (default: path-traced radiance), albedo\n"
 	  "(Kd times map_Kd, plus Ke), normal, distance", OPT_SHADE, NULL },
 	{ "spp", 0, "N", "samples per texel, 1..1048576 (default 16 for path,\n"
-	  "4 otherwise); with --noise or --time, the most", OPT_SPP, NULL },
+	  "4 otherwise); with --noise or --time, the most (default\n"
+	  "4096 and 1048576)", OPT_SPP, NULL },
 	{ "noise", 0, "T", "adaptive: a texel stops once the relative standard\n"
 	  "error of its mean luminance is at most T", OPT_NOISE, NULL },
 	{ "time", 0, "SECONDS", "passes of 1, 2, 4 ... samples per texel until the\n"
@@ -421,6 +422,10 @@ static int run_bake(int argc, char **argv)
 	int rc = cli_output_check(&b.out, "bake", 1);
 	if (rc)
 		return rc;
+	/* a budget without --spp: as many as it takes (Cycles' 4096 for
+	 * --noise), as fit (--time) */
+	if (!b.bo.spp && (b.noise > 0 || b.seconds > 0))
+		b.bo.spp = b.seconds > 0 ? EM_BAKE_SPP_MAX : 4096;
 	if (b.shards && (b.noise > 0 || b.seconds > 0))
 		return cli_usage_error("bake", "--shard takes a fixed --spp: --noise and "
 				       "--time stop at other samples on each machine");
