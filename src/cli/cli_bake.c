@@ -26,8 +26,8 @@ static const struct cli_opt bake_opts[] = {
 	{ "shade", 0, "S", "path (default: path-traced radiance), albedo\n"
 	  "(Kd times map_Kd, plus Ke), normal, distance", OPT_SHADE, NULL },
 	{ "spp", 0, "N", "samples per texel, 1..1048576 (default 16 for path,\n"
-	  "4 otherwise); with --noise or --time, the most (default\n"
-	  "4096 and 1048576)", OPT_SPP, NULL },
+	  "4 otherwise); the most with --noise (default 4096)\n"
+	  "or --time (default 1048576)", OPT_SPP, NULL },
 	{ "noise", 0, "T", "adaptive: a texel stops once the relative standard\n"
 	  "error of its mean luminance is at most T", OPT_NOISE, NULL },
 	{ "time", 0, "SECONDS", "passes of 1, 2, 4 ... samples per texel until the\n"
