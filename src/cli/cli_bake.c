@@ -180,9 +180,9 @@ static uint64_t bake_rays(const void *ctx)
 	return em_bake_rays(ctx);
 }
 
-/* The driver's rows for the writers: traced band by band as they are
- * pulled (or, under --time, all at once first), the errors kept whole
- * for --error-out. */
+/* The driver's rows for the writers: traced band by band, one band
+ * ahead of the writer (or, under --time, all at once first), the errors
+ * kept whole for --error-out. */
 struct trace {
 	struct em_keyed_source src;
 	const struct em_layout_geom *g;
@@ -192,21 +192,12 @@ struct trace {
 	double seconds;
 };
 
-static const float *trace_get(void *ctx, int y0, int n, float *scratch, enum em_err *err)
+/* One band, on the read-ahead's thread (em_rows_stream_open). */
+static enum em_err trace_rows(void *ctx, int y0, int n, float *buf)
 {
 	struct trace *t = ctx;
-	if (t->whole.px)
-		return em_image_at(&t->whole, 0, y0);
-	double t0 = em_clock_now();
-	enum em_err e = em_progressive_rows(&t->src, t->g, &t->po, y0, n, scratch,
-					    t->error.px ? em_image_at(&t->error, 0, y0) : NULL,
-					    &t->st);
-	t->seconds += em_clock_now() - t0;
-	if (e != EM_OK) {
-		*err = e;
-		return NULL;
-	}
-	return scratch;
+	return em_progressive_rows(&t->src, t->g, &t->po, y0, n, buf,
+				   t->error.px ? em_image_at(&t->error, 0, y0) : NULL, &t->st);
 }
 
 static int load_background(struct bake *b, struct cli_map *map)
@@ -356,9 +347,21 @@ static int run(struct bake *b)
 		em_error("'%s': %s", b->out.path, em_err_str(te));
 		rc = EM_EXIT_FAIL;
 	}
-	struct em_rows rows = { g.width, g.height, trace_get, &tr };
+	struct em_rows rows;
+	struct em_resample_stream *ahead = NULL;
+	if (tr.whole.px)
+		em_rows_from_image(&rows, &tr.whole);
+	else if (rc == EM_EXIT_OK &&
+		 em_rows_stream_open(&ahead, trace_rows, &tr, g.width, 0, g.height) == EM_OK)
+		rows = (struct em_rows){ g.width, g.height, em_resample_stream_get, ahead };
+	else if (rc == EM_EXIT_OK)
+		rc = cli_diag_error(NULL, b->out.path, EM_ERR_NOMEM);
 	if (rc == EM_EXIT_OK)
 		rc = cli_output_write_rows(&b->out, b->out.path, &g, &rows);
+	if (ahead) {
+		tr.seconds = em_resample_stream_seconds(ahead);
+		em_resample_stream_close(ahead); /* waits for the worker */
+	}
 	if (started)
 		cli_progress_end(&pr, tr.seconds);
 	if (rc == EM_EXIT_OK && b->error_out) {

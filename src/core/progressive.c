@@ -115,11 +115,43 @@ static void add_batch(const struct em_keyed_source *src, struct tile_work *w, in
 	}
 }
 
+/* What a tile's texels came to, for the statistics. */
+struct tile_stat {
+	uint64_t texels, samples;
+	uint32_t lo, hi;
+};
+
+/* Texel t's mean and standard error, times k, into m and e (NULL: none);
+ * zero with alpha 0 without samples. */
+static void store(const struct acc *t, double k, float *m, float *e)
+{
+	memset(m, 0, 4 * sizeof *m);
+	if (e)
+		memset(e, 0, 4 * sizeof *e);
+	if (!t->n)
+		return;
+	for (int ch = 0; ch < 3; ch++) {
+		double mu = t->s[ch] / t->n;
+		m[ch] = (float)(mu * k);
+		if (e && t->n > 1) {
+			double var = fmax(0.0, (t->q[ch] - t->s[ch] * mu) / (t->n - 1));
+			e[ch] = (float)(sqrt(var / t->n) * k);
+		}
+	}
+	m[3] = 1.0f;
+	if (e)
+		e[3] = 1.0f;
+}
+
 /* Takes the tile's texels (acc a, texel col0 .. col0 + n - 1 of row) to
- * `target` samples each; returns the samples drawn. */
+ * `target` samples each and stores their means (m) and errors (e, or
+ * NULL) as they stand, with the tile's counts in *ts: each pass leaves
+ * the output whole, so a pass the budget cuts short needs no more.
+ * Returns the samples drawn. */
 static uint64_t do_tile(const struct em_keyed_source *src, const struct em_layout_geom *g,
 			const struct em_progressive_opts *o, struct tile_work *w,
-			struct acc *a, int row, int col0, int n, uint32_t target)
+			struct acc *a, int row, int col0, int n, uint32_t target,
+			float *m, float *e, struct tile_stat *ts)
 {
 	em_layout_texel_row(g, col0, row, n, w->centre, NULL, w->ok);
 	int nb = 0;
@@ -145,14 +177,27 @@ static uint64_t do_tile(const struct em_keyed_source *src, const struct em_layou
 		}
 	}
 	add_batch(src, w, nb, a);
+	*ts = (struct tile_stat){ 0, 0, UINT32_MAX, 0 };
+	for (int c = 0; c < n; c++) {
+		const struct acc *t = a + c;
+		store(t, (double)o->scale, m + 4 * c, e ? e + 4 * c : NULL);
+		if (t->drawn) {
+			ts->texels++;
+			ts->samples += t->drawn;
+			ts->lo = t->drawn < ts->lo ? t->drawn : ts->lo;
+			ts->hi = t->drawn > ts->hi ? t->drawn : ts->hi;
+		}
+	}
 	return drawn;
 }
 
-/* One pass over the rows' tiles (acc: the rows' accumulators), each
- * texel to `target` samples; false when the deadline came first. */
+/* One pass over the rows' tiles (acc: the rows' accumulators; mean,
+ * error: their outputs; ts: one per tile), each texel to `target`
+ * samples; false when the deadline came first. */
 static bool pass(const struct em_keyed_source *src, const struct em_layout_geom *g,
 		 const struct em_progressive_opts *o, struct acc *acc, int y0, int nrows,
-		 uint32_t target, double deadline, bool *nomem)
+		 uint32_t target, double deadline, float *mean, float *error,
+		 struct tile_stat *ts, bool *nomem)
 {
 	int tiles_x = (g->width + TILE - 1) / TILE;
 	long total = (long)tiles_x * nrows;
@@ -178,8 +223,9 @@ static bool pass(const struct em_keyed_source *src, const struct em_layout_geom 
 			}
 			int r = (int)(t / tiles_x), c0 = (int)(t % tiles_x) * TILE;
 			int n = g->width - c0 < TILE ? g->width - c0 : TILE;
-			uint64_t d = do_tile(src, g, o, w, acc + (size_t)r * g->width + c0,
-					     y0 + r, c0, n, target);
+			size_t at = (size_t)r * g->width + c0;
+			uint64_t d = do_tile(src, g, o, w, acc + at, y0 + r, c0, n, target,
+					     mean + 4 * at, error ? error + 4 * at : NULL, ts + t);
 			if (o->progress)
 				atomic_fetch_add_explicit(&o->progress->done, d,
 							  memory_order_relaxed);
@@ -211,50 +257,6 @@ static bool converge(const struct em_progressive_opts *o, struct acc *acc, int w
 	return more;
 }
 
-/* The texels' means, errors and counts from their sums (in parallel:
- * the writer waits for them). */
-static void finish(const struct em_progressive_opts *o, const struct acc *acc,
-		   long ntex, float *mean, float *error, struct em_progressive_stats *st)
-{
-	double k = (double)o->scale;
-	uint64_t texels = 0, samples = 0;
-	uint32_t lo = UINT32_MAX, hi = 0;
-	#pragma omp parallel for schedule(static) reduction(+ : texels, samples) \
-		reduction(min : lo) reduction(max : hi)
-	for (long i = 0; i < ntex; i++) {
-		const struct acc *t = acc + i;
-		float *m = mean + 4 * i, *e = error ? error + 4 * i : NULL;
-		memset(m, 0, 4 * sizeof *m);
-		if (e)
-			memset(e, 0, 4 * sizeof *e);
-		if (t->drawn) {
-			lo = t->drawn < lo ? t->drawn : lo;
-			hi = t->drawn > hi ? t->drawn : hi;
-			texels++;
-			samples += t->drawn;
-		}
-		if (!t->n)
-			continue; /* zero: no direction */
-		for (int ch = 0; ch < 3; ch++) {
-			double mu = t->s[ch] / t->n;
-			m[ch] = (float)(mu * k);
-			if (e && t->n > 1) {
-				double var = fmax(0.0, (t->q[ch] - t->s[ch] * mu) / (t->n - 1));
-				e[ch] = (float)(sqrt(var / t->n) * k);
-			}
-		}
-		m[3] = 1.0f;
-		if (e)
-			e[3] = 1.0f;
-	}
-	if (texels) {
-		st->spp_min = !st->texels || lo < st->spp_min ? lo : st->spp_min;
-		st->spp_max = hi > st->spp_max ? hi : st->spp_max;
-	}
-	st->texels += texels;
-	st->samples += samples;
-}
-
 enum em_err em_progressive_rows(const struct em_keyed_source *src,
 				const struct em_layout_geom *g,
 				const struct em_progressive_opts *o, int y0, int n,
@@ -263,10 +265,14 @@ enum em_err em_progressive_rows(const struct em_keyed_source *src,
 	if (o->spp < 1)
 		return EM_ERR_INVALID;
 	size_t ntex = (size_t)g->width * (size_t)n;
-	struct acc *acc = calloc(ntex, sizeof *acc);
+	long tiles = (long)((g->width + TILE - 1) / TILE) * n;
+	/* zeroed huge pages: a band's sums are megabytes, touched once */
+	struct acc *acc = em_big_alloc(ntex * sizeof *acc);
+	struct tile_stat *ts = malloc((size_t)tiles * sizeof *ts);
 	bool *ok = malloc((size_t)g->width * sizeof *ok);
-	if (!acc || !ok) {
-		free(acc);
+	if (!acc || !ts || !ok) {
+		em_big_free(acc, ntex * sizeof *acc);
+		free(ts);
 		free(ok);
 		return EM_ERR_NOMEM;
 	}
@@ -279,7 +285,8 @@ enum em_err em_progressive_rows(const struct em_keyed_source *src,
 		target = target < o->spp ? target : o->spp;
 		passes++;
 		/* the first pass is whole: every texel gets a sample */
-		if (!pass(src, g, o, acc, y0, n, target, passes > 1 ? deadline : 0, &nomem)) {
+		if (!pass(src, g, o, acc, y0, n, target, passes > 1 ? deadline : 0, mean, error,
+			  ts, &nomem)) {
 			late = true;
 			break;
 		}
@@ -288,12 +295,20 @@ enum em_err em_progressive_rows(const struct em_keyed_source *src,
 			break;
 		target = target > o->spp / 2 ? o->spp : 2 * target;
 	}
+	for (long t = 0; !nomem && t < tiles; t++) {
+		if (!ts[t].texels)
+			continue;
+		st->spp_min = !st->texels || ts[t].lo < st->spp_min ? ts[t].lo : st->spp_min;
+		st->spp_max = ts[t].hi > st->spp_max ? ts[t].hi : st->spp_max;
+		st->texels += ts[t].texels;
+		st->samples += ts[t].samples;
+	}
 	if (!nomem) {
-		finish(o, acc, (long)ntex, mean, error, st);
 		st->passes = passes > st->passes ? passes : st->passes;
 		st->out_of_time |= late;
 	}
-	free(acc);
+	em_big_free(acc, ntex * sizeof *acc);
+	free(ts);
 	free(ok);
 	return nomem ? EM_ERR_NOMEM : EM_OK;
 }

@@ -1,5 +1,6 @@
-/* resample_stream.c: double-buffered read-ahead over em_resample_rows,
- * so that resampling band k + 1 overlaps the writer's work on band k. */
+/* resample_stream.c: double-buffered read-ahead over em_resample_rows
+ * (or any producer of rows: the bake's sample driver), so that making
+ * band k + 1 overlaps the writer's work on band k. */
 #include <omp.h>
 #include <pthread.h>
 #include <stdlib.h>
@@ -11,7 +12,9 @@ struct em_resample_stream {
 	const struct em_source *src;
 	const struct em_layout_geom *g;
 	const struct em_resample_opts *o;
-	int y_offset, height;
+	em_rows_fn fn; /* or this producer, with ctx */
+	void *ctx;
+	int y_offset, height, width;
 	int threads; /* the caller's OpenMP team size, for the worker too */
 	float *buf[2];
 	size_t cap_rows;
@@ -29,7 +32,8 @@ struct em_resample_stream {
 static enum em_err run(struct em_resample_stream *s, int y0, int n, float *buf)
 {
 	double t0 = em_clock_now();
-	enum em_err e = em_resample_rows(s->src, s->g, s->o, s->y_offset + y0, n, buf);
+	enum em_err e = s->fn ? s->fn(s->ctx, s->y_offset + y0, n, buf)
+			      : em_resample_rows(s->src, s->g, s->o, s->y_offset + y0, n, buf);
 	double dt = em_clock_now() - t0;
 	pthread_mutex_lock(&s->mu);
 	s->seconds += dt;
@@ -62,20 +66,15 @@ static void *worker(void *arg)
 	return NULL;
 }
 
-enum em_err em_resample_stream_open(struct em_resample_stream **out,
-				    const struct em_source *src,
-				    const struct em_layout_geom *g,
-				    const struct em_resample_opts *o,
-				    int y_offset, int height)
+static enum em_err open_stream(struct em_resample_stream **out,
+			       struct em_resample_stream *s, int y_offset, int height,
+			       int width)
 {
-	struct em_resample_stream *s = calloc(1, sizeof *s);
 	if (!s)
 		return EM_ERR_NOMEM;
-	s->src = src;
-	s->g = g;
-	s->o = o;
 	s->y_offset = y_offset;
 	s->height = height;
+	s->width = width;
 	s->threads = omp_get_max_threads();
 	pthread_mutex_init(&s->mu, NULL);
 	pthread_cond_init(&s->cv, NULL);
@@ -83,6 +82,32 @@ enum em_err em_resample_stream_open(struct em_resample_stream **out,
 	s->started = pthread_create(&s->thread, NULL, worker, s) == 0;
 	*out = s;
 	return EM_OK;
+}
+
+enum em_err em_resample_stream_open(struct em_resample_stream **out,
+				    const struct em_source *src,
+				    const struct em_layout_geom *g,
+				    const struct em_resample_opts *o,
+				    int y_offset, int height)
+{
+	struct em_resample_stream *s = calloc(1, sizeof *s);
+	if (s) {
+		s->src = src;
+		s->g = g;
+		s->o = o;
+	}
+	return open_stream(out, s, y_offset, height, g->width);
+}
+
+enum em_err em_rows_stream_open(struct em_resample_stream **out, em_rows_fn fn,
+				void *ctx, int width, int y_offset, int height)
+{
+	struct em_resample_stream *s = calloc(1, sizeof *s);
+	if (s) {
+		s->fn = fn;
+		s->ctx = ctx;
+	}
+	return open_stream(out, s, y_offset, height, width);
 }
 
 /* Waits for the worker's job; true when it held rows [y0, y0 + n). */
@@ -102,7 +127,7 @@ static bool reserve(struct em_resample_stream *s, int n)
 {
 	if ((size_t)n <= s->cap_rows)
 		return true;
-	size_t row = (size_t)s->g->width * 4;
+	size_t row = (size_t)s->width * 4;
 	for (int k = 0; k < 2; k++) {
 		em_big_free(s->buf[k], s->cap_rows * row * sizeof(float));
 		s->buf[k] = NULL;
@@ -166,7 +191,7 @@ void em_resample_stream_close(struct em_resample_stream *s)
 		pthread_mutex_unlock(&s->mu);
 		pthread_join(s->thread, NULL);
 	}
-	size_t row = (size_t)s->g->width * 4;
+	size_t row = (size_t)s->width * 4;
 	for (int k = 0; k < 2; k++)
 		em_big_free(s->buf[k], s->cap_rows * row * sizeof(float));
 	pthread_mutex_destroy(&s->mu);
