@@ -15,6 +15,7 @@ const struct cli_command *const cli_commands[] = {
 	&cli_cmd_sh,
 	&cli_cmd_dfg,
 	&cli_cmd_render,
+	&cli_cmd_merge,
 	NULL,
 };
 
