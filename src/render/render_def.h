@@ -4,6 +4,7 @@
 #ifndef ENVMAP_RENDER_DEF_H
 #define ENVMAP_RENDER_DEF_H
 
+#include "envmap/resample.h"
 #include "envmap/render.h"
 #include "envmap/scene.h"
 
