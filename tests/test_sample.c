@@ -322,27 +322,6 @@ static void resample__rotation_yaw_90_moves_plus_z_to_plus_x(void **state)
 	assert_near(m[2][0], -1.0, 1e-12);
 }
 
-/* spp forces ceil(sqrt(spp))^2 sub-samples, at most 8 x 8; 0 and 1: one. */
-static void resample_subsamples__spp_rounded_up_to_a_square(void **state)
-{
-	(void)state;
-	static const int spp[] = { 0, 1, 2, 4, 5, 9, 10, 16, 17, 63, 64, 65, 1000 };
-	static const int want[] = { 1, 1, 4, 4, 9, 9, 16, 16, 25, 64, 64, 64, 64 };
-	struct em_resample_opts o;
-	em_resample_opts_init(&o);
-	for (size_t i = 0; i < sizeof spp / sizeof *spp; i++) {
-		o.spp = spp[i];
-		assert_int_equal(em_resample_subsamples(&o), want[i]);
-	}
-	/* a sphere: the texels inside the disc, pi/4 of the square at most */
-	struct em_layout_geom g;
-	assert_int_equal(em_layout_geom_init(&g, EM_LAYOUT_SPHERE, 64), EM_OK);
-	o.spp = 4;
-	uint64_t n = em_resample_sample_count(&g, &o);
-	assert_true(n % 4 == 0);
-	assert_near((double)n / 4, 64.0 * 64.0 * M_PI / 4, 64.0 * 4);
-}
-
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -354,7 +333,6 @@ int main(void)
 		cmocka_unit_test(convert_area__fine_checkerboard_averages_to_grey),
 		cmocka_unit_test(resample__bit_identical_for_any_thread_count),
 		cmocka_unit_test(resample__rotation_yaw_90_moves_plus_z_to_plus_x),
-		cmocka_unit_test(resample_subsamples__spp_rounded_up_to_a_square),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,7 +10,6 @@
 #include "envmap/sample.h"
 #include "envmap/vec.h"
 
-#include <stdint.h>
 
 struct em_source {
 	/* rgba[4 i] for unit directions dirs[i], each standing for a solid
@@ -43,13 +42,6 @@ struct em_resample_opts {
 	double m[3][3]; /* target direction -> source direction (rotation,
 			 * mirror); identity by default */
 	float scale;    /* radiance factor (exposure), 1 by default */
-	/* Sources without a resolution (scenes): spp > 1 forces k x k
-	 * stratified sub-samples per texel, k = ceil(sqrt(spp)) (at most
-	 * 8), each jittered within its cell by a hash of (texel, cell,
-	 * seed): deterministic, independent of threads. 0: as the filter
-	 * says. */
-	int spp;
-	uint64_t seed;
 };
 
 void em_resample_opts_init(struct em_resample_opts *o);
@@ -102,15 +94,5 @@ void em_resample_stream_close(struct em_resample_stream *s);
 void em_rotation(double yaw, double pitch, double roll, double m[3][3]);
 /* m := m * diag(mirror on axis 0, 1 or 2): mirrors the environment. */
 void em_mirror(double m[3][3], int axis);
-
-/* Samples per texel that o makes em_resample ask a source without a
- * resolution for (a scene): k x k for spp > 1, else 1. */
-int em_resample_subsamples(const struct em_resample_opts *o);
-/* At most how many directions em_resample asks such a source for over
- * target g: texels with a direction times em_resample_subsamples (fewer
- * where a sub-sample falls outside a disc or an empty cross cell); for
- * progress. One pass over g's texels. */
-uint64_t em_resample_sample_count(const struct em_layout_geom *g,
-				  const struct em_resample_opts *o);
 
 #endif

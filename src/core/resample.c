@@ -101,13 +101,6 @@ static int clamp_sub(const struct em_resample_opts *o)
 	return o->max_sub < 1 ? 1 : o->max_sub > MAX_SUB ? MAX_SUB : o->max_sub;
 }
 
-/* Sub-samples per axis that spp forces (0: none, as the filter says). */
-static int forced_sub(const struct em_resample_opts *o)
-{
-	int k = o->spp > 1 ? (int)ceil(sqrt((double)o->spp) - 1e-9) : 0;
-	return k > MAX_SUB ? MAX_SUB : k;
-}
-
 /* Sub-samples per axis for a texel of solid angle omega over source texels
  * of solid angle in: each covers about 2 x 2 source texels, which its
  * trilinear mip lookup integrates (measured: one sub-sample per source
@@ -121,23 +114,6 @@ static int subdivisions(double omega, double in, int max)
 	while (k < max && r >= (double)(2 * k + 1) * (2 * k + 1))
 		k++;
 	return in > 0.0 ? k : 1;
-}
-
-/* A sub-sample's offset in its cell, from a hash (splitmix64) of where it
- * is: the same bits with any number of threads. */
-static void jitter(uint64_t seed, int col, int row, int cell, double *x,
-		   double *y)
-{
-	uint64_t z = seed ^ ((uint64_t)(uint32_t)col << 32 | (uint32_t)row) * 0x9e3779b97f4a7c15u;
-	z += (uint64_t)cell * 0xbf58476d1ce4e5b9u;
-	for (int i = 0; i < 2; i++) {
-		z += 0x9e3779b97f4a7c15u;
-		uint64_t r = z;
-		r = (r ^ (r >> 30)) * 0xbf58476d1ce4e5b9u;
-		r = (r ^ (r >> 27)) * 0x94d049bb133111ebu;
-		r ^= r >> 31;
-		*(i ? y : x) = (double)(r >> 11) * 0x1p-53;
-	}
 }
 
 /* acc += alpha-weighted radiance of cnt samples, in order. */
@@ -178,7 +154,7 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 {
 	bool area = o->filter == EM_FILTER_AREA;
 	const double (*m)[3] = is_identity(o->m) ? NULL : o->m;
-	int n = 0, max = clamp_sub(o), forced = forced_sub(o);
+	int n = 0, max = clamp_sub(o);
 	em_layout_texel_row(g, col0, row, ncols, w->texel, area ? w->sa : NULL, w->ok);
 	bool any = false;
 	for (int c = 0; c < ncols; c++)
@@ -195,8 +171,6 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 			continue;
 		w->omega[c] = area ? (float)w->sa[c] : 0.0f;
 		w->count[c] = 1;
-		if (forced > 1)
-			continue; /* only the k x k pass: no centre sample */
 		w->centre[c] = n;
 		w->dirs[n] = apply(m, w->texel[c]);
 		w->fp[n++] = w->omega[c];
@@ -208,9 +182,7 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 	for (int c = 0; c < ncols; c++) {
 		if (!w->count[c])
 			continue;
-		int k = forced ? forced
-			: area ? subdivisions((double)w->omega[c], (double)w->res[w->centre[c]], max)
-			: 1;
+		int k = area ? subdivisions((double)w->omega[c], (double)w->res[w->centre[c]], max) : 1;
 		if (k == 1)
 			continue;
 		if (ns + k * k > SUBCAP)
@@ -222,11 +194,8 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 		for (int b = 0; b < k; b++)
 			for (int a = 0; a < k; a++) {
 				struct em_vec3 e;
-				double jx = 0.5, jy = 0.5;
-				if (o->seed)
-					jitter(o->seed, col0 + c, row, b * k + a, &jx, &jy);
-				if (!em_layout_pos_to_dir(g, col0 + c + (a + jx) / k,
-							  row + (b + jy) / k, &e))
+				if (!em_layout_pos_to_dir(g, col0 + c + (a + 0.5) / k,
+							  row + (b + 0.5) / k, &e))
 					continue;
 				sd[ns + got] = apply(m, e);
 				sfp[ns + got++] = fp;
@@ -237,8 +206,6 @@ static void do_chunk(const struct em_source *src, const struct em_layout_geom *g
 			w->count[c] = got;
 			w->pend[npend++] = c;
 			ns += got;
-		} else if (forced) {
-			w->count[c] = 0;
 		} /* else keep the centre sample */
 	}
 	flush(src, w, &ns, &npend);
@@ -309,22 +276,4 @@ enum em_err em_resample(const struct em_source *src,
 	if (e != EM_OK)
 		em_image_release(out);
 	return e;
-}
-
-int em_resample_subsamples(const struct em_resample_opts *o)
-{
-	int k = forced_sub(o);
-	return k > 1 ? k * k : 1;
-}
-
-uint64_t em_resample_sample_count(const struct em_layout_geom *g,
-				  const struct em_resample_opts *o)
-{
-	uint64_t texels = 0;
-	for (int row = 0; row < g->height; row++)
-		for (int col = 0; col < g->width; col++) {
-			struct em_vec3 d;
-			texels += em_layout_texel_to_dir(g, col, row, &d);
-		}
-	return texels * (uint64_t)em_resample_subsamples(o);
 }
