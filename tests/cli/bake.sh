@@ -604,9 +604,7 @@ result noise-flat-stops-edges-go-on "$why"
 setup=
 must bake "$ROOM" --to latlong --size 8 --spp 4096 --noise 0.05 --seed 1 $F -o "$T/ns1.exr" &&
 	must bake "$ROOM" --to latlong --size 8 --spp 4096 --noise 0.05 --seed 2 $F -o "$T/ns2.exr"
-awk 'BEGIN { n = 400; for (i = 0; i < n; i++) { z = 1 - (2 * i + 1) / n
-	r = sqrt(1 - z * z); p = i * 2.39996322972865332
-	printf "%.6f %.6f %.6f\n", r * cos(p), z, r * sin(p) } }' >"$T/dirs"
+sphere_dirs 400 >"$T/dirs"
 "$BIN" lookup "$T/ns1.exr" --filter nearest <"$T/dirs" >"$T/l1" 2>/dev/null
 "$BIN" lookup "$T/ns2.exr" --filter nearest <"$T/dirs" >"$T/l2" 2>/dev/null
 rse=$(paste "$T/l1" "$T/l2" | awk -F '\t' '{ a = 0.2126 * $6 + 0.7152 * $7 + 0.0722 * $8

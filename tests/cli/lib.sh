@@ -106,3 +106,11 @@ jobj() {
 		END { exit !found }' "$3"
 }
 
+
+# sphere_dirs N: N unit directions of a Fibonacci sphere, one "x y z" a
+# line: evenly spread, so lookups along them visit every region of a map.
+sphere_dirs() {
+	awk -v n="$1" 'BEGIN { for (i = 0; i < n; i++) { z = 1 - (2 * i + 1) / n
+		r = sqrt(1 - z * z); p = i * 2.39996322972865332
+		printf "%.6f %.6f %.6f\n", r * cos(p), z, r * sin(p) } }'
+}

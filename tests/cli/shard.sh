@@ -35,9 +35,7 @@ B="--to latlong --size 16 --spp 25 --float --compression none"
 # lookup prints 6 significant digits: a last digit apart is under 1e-5
 # of the larger value, which the test takes as its denominator.
 same_texels() {
-	awk 'BEGIN { n = 400; for (i = 0; i < n; i++) { z = 1 - (2 * i + 1) / n
-		r = sqrt(1 - z * z); p = i * 2.39996322972865332
-		printf "%.6f %.6f %.6f\n", r * cos(p), z, r * sin(p) } }' >"$T/dirs"
+	sphere_dirs 400 >"$T/dirs"
 	"$BIN" lookup "$1" --filter nearest <"$T/dirs" >"$T/la" 2>"$T/lerr" &&
 		"$BIN" lookup "$2" --filter nearest <"$T/dirs" >"$T/lb" 2>>"$T/lerr" || {
 		worst=
