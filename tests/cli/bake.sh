@@ -520,16 +520,15 @@ expect_rgb background-path-sky "$rgb" "1 1 1"
 # --background MAP: a small quad far below. Straight up, the bake sees
 # the HDRI's sky as lookup does (a bilinear point sample; the sky is
 # smooth there: measured 0.1%). Elsewhere city.exr has detail finer than
-# a texel of face 33, so the bake (256 samples over the texel) is compared
+# a texel of face 33, so the bake (64 samples over the texel) is compared
 # with the same map converted to hcross 33 (area-filtered): texel by
-# texel and as a whole (measured 46.7 dB, texels within 2.5%; bound 40).
-# 256 samples: 16 of the sequence's hashed uniforms gave 37.0 dB and
-# texels 6% off (16 in 4 x 4 strata gave 42.7 dB before the k x k rule
-# went).
+# texel and as a whole (bound 40 dB). 64 Sobol samples, seeds 1-8:
+# 49.3-49.9 dB, texels within 2.4%; 16 gave 44.5-45.6 dB but texels up
+# to 4.1%, too near the 5% bound.
 printf 'v -0.05 -100 -0.05\nv 0.05 -100 -0.05\nv 0.05 -100 0.05\nv -0.05 -100 0.05\nf 1 4 3 2\n' \
 	>"$T/speck.obj"
 setup=
-must bake "$T/speck.obj" --origin 0,0,0 --background "$CITY" --to hcross --size 33 --spp 256 $F \
+must bake "$T/speck.obj" --origin 0,0,0 --background "$CITY" --to hcross --size 33 --spp 64 $F \
 	-o "$T/bgm.exr" && must convert "$CITY" --to hcross --size 33 $F -o "$T/bgm-ref.exr"
 s0=$setup
 rgb "$CITY" 0,1,0
@@ -554,7 +553,7 @@ result background-map-vs-convert "$why"
 # ... and with --background-from: the same map read as a latlong
 setup=
 must bake "$T/speck.obj" --origin 0,0,0 --background "$CITY" --background-from latlong \
-	--to hcross --size 33 --spp 256 $F -o "$T/bgm2.exr"
+	--to hcross --size 33 --spp 64 $F -o "$T/bgm2.exr"
 why=$setup
 cmp -s "$T/bgm.exr" "$T/bgm2.exr" || why="$why; --background-from latlong changes the bake"
 result background-map-from "$why"
