@@ -81,7 +81,7 @@ struct render {
 	const char *maps[MAX_MAPS], *from, *object, *truth;
 	int nmaps;
 	long w, h;
-	bool sheet, size_set;
+	bool sheet, size_set, origin_set, radius_set, spp_set;
 };
 
 /* n_min .. n_max finite numbers, comma-separated, into v; false otherwise. */
@@ -165,16 +165,19 @@ static int parse_option(struct render *r, const struct cli_arg *a)
 		if (!numbers(arg, v, 3, 3, &n))
 			return cli_usage_error("render", "'%s': --origin takes X,Y,Z", arg);
 		r->ro.origin = em_vec3(v[0], v[1], v[2]);
+		r->origin_set = true;
 		return EM_EXIT_OK;
 	case OPT_RADIUS:
 		if (cli_parse_double(arg, &v[0]) != EM_OK || !(v[0] > 0))
 			return cli_usage_error("render", "'%s': radius must be > 0", arg);
 		r->ro.radius = v[0];
+		r->radius_set = true;
 		return EM_EXIT_OK;
 	case OPT_SPP:
 		if (cli_parse_long(arg, &l) != EM_OK || l < 1 || l > 1 << 20)
 			return cli_usage_error("render", "'%s': spp must be 1..%d", arg, 1 << 20);
 		r->ro.spp = (int)l;
+		r->spp_set = true;
 		return EM_EXIT_OK;
 	case OPT_PROXY:
 		if (strncmp(arg, "box:", 4) != 0 || !numbers(arg + 4, v, 6, 6, &n) ||
@@ -209,6 +212,14 @@ static int on_option(void *ctx, const struct cli_arg *a)
 	return parse_option(r, a);
 }
 
+/* An option given where nothing reads it: said, since a user who gives
+ * --spp 4096 to the split sum expects it to do something. */
+static void unused(bool given, bool used, const char *opt, const char *users)
+{
+	if (given && !used)
+		em_warn("render: %s has no effect without %s", opt, users);
+}
+
 /* The combinations the options allow. */
 static int check(struct render *r)
 {
@@ -232,6 +243,13 @@ static int check(struct render *r)
 		return cli_usage_error(c, "render: the view does not fit the camera");
 	r->out.wo.alpha = r->ro.bg == EM_BG_NONE;
 	r->out.wo.exr_envmap = -1;
+	if (!r->out.quiet) {
+		bool placed = r->truth || r->ro.proxy; /* scene units matter */
+		unused(r->origin_set, placed, "--origin", "--truth or --proxy");
+		unused(r->radius_set, placed, "--radius", "--truth or --proxy");
+		unused(r->spp_set, r->truth || r->ro.light == EM_LIGHT_REFERENCE, "--spp",
+		       "--truth or --reference");
+	}
 	return EM_EXIT_OK;
 }
 

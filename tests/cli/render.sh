@@ -170,6 +170,38 @@ if must render "$DATA/city_128x64_dwab.exr" "$DATA/courtyard.exr" --sheet --size
 fi
 result "sheet: two maps into one PNG" "$setup$why"
 
+# ---- options nothing reads: a warning each, silenced by --quiet ----
+
+M=$DATA/city_128x64_dwab.exr
+U="--size 16x16 $F"
+setup=
+must render "$M" $U -o "$T/u0.exr"
+u_setup=$setup
+# unread OPT VALUE USERS: render with OPT VALUE and none of USERS exits 0
+# with the one warning "OPT has no effect without USERS" and the bytes of
+# a render without OPT; with -q, stderr is empty.
+unread() {
+	why=$u_setup
+	run render "$M" $U "$1" "$2" -o "$T/u1.exr"
+	[ "$rc" = 0 ] || why="$why; exit $rc"
+	[ "$(cat "$T/err")" = "envmap: warning: render: $1 has no effect without $3" ] ||
+		why="$why; stderr $(show "$T/err")"
+	cmp -s "$T/u0.exr" "$T/u1.exr" || why="$why; $1 changed the image"
+	run render "$M" $U "$1" "$2" -q -o "$T/u1.exr"
+	[ "$rc" = 0 ] && [ ! -s "$T/err" ] || why="$why; -q: exit $rc, stderr $(show "$T/err")"
+	result "unread: $1 without $3 warns" "$why"
+}
+unread --origin 1,2,3 "--truth or --proxy"
+unread --radius 2 "--truth or --proxy"
+unread --spp 4 "--truth or --reference"
+# ... and no warning where something reads them
+why=
+run render "$M" $U --proxy box:-5,-5,-5,5,5,5 --origin 1,0,0 --radius 0.5 -o "$T/u1.exr"
+[ "$rc" = 0 ] && [ ! -s "$T/err" ] || why="; --proxy: exit $rc, stderr $(show "$T/err")"
+run render "$M" $U --reference --spp 4 -o "$T/u1.exr"
+[ "$rc" = 0 ] && [ ! -s "$T/err" ] || why="$why; --reference: exit $rc, stderr $(show "$T/err")"
+result "unread: no warning with --proxy or --reference" "$why"
+
 # ---- bad input: the exit status, one message, nothing written ----
 
 # bad EXIT ARGS...: envmap render ARGS exits EXIT with one "envmap:" line
@@ -185,7 +217,6 @@ bad() {
 	[ -z "$(ls "$T" | grep '^bad\.')" ] || why="$why; wrote $(ls "$T" | grep '^bad\.')"
 	result "bad input: render $*" "$why"
 }
-M=$DATA/city_128x64_dwab.exr
 bad 2 "$M" -o "$T/bad.exr" --size 0x5
 bad 2 "$M" -o "$T/bad.exr" --size 64
 bad 2 "$M" -o "$T/bad.exr" --material ggx:2
