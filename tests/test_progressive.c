@@ -249,8 +249,10 @@ static void progressive_rows__noise__flat_stops_first_error_within(void **state)
 		sum += (a - b) * (a - b) / (2 * (0.25 * (a + b) * (a + b)));
 	}
 	double rse = sqrt(sum / NT); /* measured 0.0168 */
+	/* only an upper bound: the estimate is the iid standard error, and
+	 * the scrambled Sobol points converge faster, so the reached error is
+	 * often far under the target (flat_max above shows the early stop) */
 	assert_true(rse <= target);
-	assert_true(rse > target / 8); /* and it did stop early */
 	em_image_release(&m[0]);
 	em_image_release(&m[1]);
 }
