@@ -2,7 +2,8 @@
  * to 1 over the triangle (a midpoint quadrature of the solid angle),
  * samples lie on the triangle with the pdf the hit path computes, the
  * irradiance it estimates next to and away from a triangle is Lambert's
- * polygon form factor, and a bake's lights are picked by power. */
+ * polygon form factor, and a bake's lights are picked by power; the
+ * tangent frame and cosine sampler of warp.h. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +15,7 @@
 #include "envmap/bake.h"
 #include "envmap/obj.h"
 #include "envmap/qmc.h"
+#include "envmap/warp.h"
 
 /* A 1 x 1 right triangle in the plane z = 0 (any winding: emission is
  * two-sided). */
@@ -215,6 +217,45 @@ static void light_sample__two_emitters__picked_by_power_with_the_hit_pdf(void **
 	rmdir(dir);
 }
 
+/* warp.h: the frame is orthonormal and right-handed at the poles, on
+ * the equator and between; cosine-weighted directions about n have the
+ * moments of the density cos / pi: E[cos] = 2/3, E[cos^2] = 1/2, and
+ * their mean direction is 2/3 n. */
+static void warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments(void **state)
+{
+	(void)state;
+	const struct em_vec3 ns[] = { { 0, 0, 1 }, { 0, 0, -1 }, { 0, 1, 0 }, { 1, 0, 0 },
+				      { 0.6, 0, -0.8 }, { 0.48, -0.6, 0.64 }, { 0, 1e-9, -1 } };
+	for (size_t i = 0; i < sizeof ns / sizeof *ns; i++) {
+		struct em_vec3 n = ns[i], t, b;
+		em_vec3_unit(&n);
+		em_warp_frame(n, &t, &b);
+		assert_near(em_vec3_dot(t, t), 1, 1e-12);
+		assert_near(em_vec3_dot(b, b), 1, 1e-12);
+		assert_near(em_vec3_dot(t, b), 0, 1e-12);
+		assert_near(em_vec3_dot(t, n), 0, 1e-12);
+		assert_near(em_vec3_dot(b, n), 0, 1e-12);
+		assert_near(em_vec3_dot(em_vec3_cross(t, b), n), 1, 1e-12);
+		enum { COUNT = 4096 };
+		double c1 = 0, c2 = 0;
+		struct em_vec3 mean = em_vec3(0, 0, 0);
+		for (uint32_t j = 0; j < COUNT; j++) {
+			double u[2];
+			em_qmc_2d(7, j, 0, u);
+			struct em_vec3 d = em_warp_cosine(n, u);
+			assert_near(em_vec3_dot(d, d), 1, 1e-12);
+			double c = em_vec3_dot(d, n);
+			assert_true(c >= 0);
+			c1 += c / COUNT;
+			c2 += c * c / COUNT;
+			mean = em_vec3_add(mean, em_vec3_scale(d, 1.0 / COUNT));
+		}
+		assert_near(c1, 2.0 / 3, 1e-4);
+		assert_near(c2, 0.5, 1e-4);
+		assert_near(em_vec3_len(em_vec3_sub(mean, em_vec3_scale(n, 2.0 / 3))), 0, 1e-3);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -223,6 +264,7 @@ int main(void)
 		cmocka_unit_test(light_tri_sample__points__on_the_triangle_with_the_hit_pdf),
 		cmocka_unit_test(light_tri_sample__irradiance_near_a_triangle__lambert_form_factor),
 		cmocka_unit_test(light_sample__two_emitters__picked_by_power_with_the_hit_pdf),
+		cmocka_unit_test(warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "envmap/warp.h"
 #include "prefilter_def.h"
 
 /* Footprint bias of filtered importance sampling: each sample reads the
@@ -221,16 +222,6 @@ static enum em_err ggx_init(struct em_prefilter *p, int count, double u0)
 	return EM_OK;
 }
 
-/* A tangent frame about unit n: t, b, n right-handed; t from world up
- * (+Y) except within 2.6 degrees of the poles, where +X takes over. */
-static void frame(struct em_vec3 n, struct em_vec3 *t, struct em_vec3 *b)
-{
-	struct em_vec3 up = fabs(n.y) < 0.999 ? em_vec3(0, 1, 0) : em_vec3(1, 0, 0);
-	*t = em_vec3_cross(up, n);
-	em_vec3_unit(t);
-	*b = em_vec3_cross(n, *t);
-}
-
 void em_prefilter_peaks(const struct em_prefilter *p, struct em_vec3 n, double out[3])
 {
 	const struct em_prefilter_base *b = p->b;
@@ -276,15 +267,13 @@ static void ggx_radiance(const void *ctx, int n, const struct em_vec3 *dirs,
 			em_prefilter_near(p->near, &p->cut, pow(p->o.roughness, 4.0),
 					  n - i < BATCH ? n - i : BATCH, dirs + i, near);
 		struct em_vec3 t, b, nn = dirs[i];
-		frame(nn, &t, &b);
+		em_warp_frame(nn, &t, &b);
 		double acc[4] = { 0, 0, 0, 0 };
 		for (int k0 = 0; k0 < p->n; k0 += BATCH) {
 			int m = p->n - k0 < BATCH ? p->n - k0 : BATCH;
 			for (int k = 0; k < m; k++) {
 				struct em_vec3 l = p->l[k0 + k];
-				ld[k] = em_vec3(t.x * l.x + b.x * l.y + nn.x * l.z,
-						t.y * l.x + b.y * l.y + nn.y * l.z,
-						t.z * l.x + b.z * l.y + nn.z * l.z);
+				ld[k] = em_warp_to_world(t, b, nn, l.x, l.y, l.z);
 			}
 			em_sampler_sample_n(p->b->bg, EM_FILTER_AREA, m, ld, p->fp + k0, got, NULL);
 			for (int k = 0; k < m; k++) {

@@ -10,6 +10,7 @@
 
 #include "bake_impl.h"
 #include "envmap/qmc.h"
+#include "envmap/warp.h"
 #include "light.h"
 
 /* Bilinear, repeating, v up (OBJ's texture coordinates). */
@@ -168,17 +169,6 @@ static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3
 		L[k] += beta[k] * s->kd[k] / EM_PI * e.ke[k] * cx / pl * w;
 }
 
-static struct em_vec3 cosine_dir(struct em_vec3 n, const double u[2])
-{
-	double u1 = u[0], u2 = u[1], rr = sqrt(u1), ph = 2 * EM_PI * u2;
-	double x = rr * cos(ph), y = rr * sin(ph), z = sqrt(fmax(0.0, 1 - u1));
-	struct em_vec3 t = em_vec3_cross(n, fabs(n.x) > 0.9 ? em_vec3(0, 1, 0) : em_vec3(1, 0, 0));
-	em_vec3_unit(&t);
-	struct em_vec3 bt = em_vec3_cross(n, t);
-	return em_vec3_add(em_vec3_add(em_vec3_scale(t, x), em_vec3_scale(bt, y)),
-			   em_vec3_scale(n, z));
-}
-
 void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 		   const struct em_hit *first, uint64_t key, uint32_t index,
 		   uint32_t dim0, double L[3], uint64_t *rays)
@@ -233,7 +223,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			em_qmc_2d(key, index, d + DIM_BSDF, ub);
 			if (b->nlights)
 				direct(b, &s, o, uq[0], ul, beta, L, rays);
-			nd = cosine_dir(s.n, ub);
+			nd = em_warp_cosine(s.n, ub);
 			pdf_bsdf = fmax(em_vec3_dot(s.n, nd), 0.0) / EM_PI;
 			if (em_vec3_dot(s.ng, nd) <= 0)
 				return; /* below the geometric surface */
