@@ -48,6 +48,8 @@ static double pdf_integral(struct em_vec3 p, const struct em_vec3 v[3], int n)
 	struct em_vec3 nrm = em_vec3_cross(em_vec3_sub(v[1], v[0]), em_vec3_sub(v[2], v[0]));
 	double area = 0.5 * em_vec3_len(nrm), sum = 0;
 	em_vec3_unit(&nrm);
+	struct em_light_tri t;
+	em_light_tri_prepare(v, &t);
 	for (int i = 0; i < n; i++)
 		for (int j = 0; i + j < n; j++)
 			for (int up = 0; up < 2 && i + j + up < n; up++) {
@@ -57,7 +59,7 @@ static double pdf_integral(struct em_vec3 p, const struct em_vec3 v[3], int n)
 				struct em_vec3 q = bary_point(v, b1, b2), d = em_vec3_sub(q, p);
 				double d2 = em_vec3_dot(d, d);
 				double cosl = fabs(em_vec3_dot(nrm, d)) / sqrt(d2);
-				sum += em_light_tri_pdf(p, v, q) * cosl / d2;
+				sum += em_light_tri_pdf(p, &t, q) * cosl / d2;
 			}
 	return sum * area / ((double)n * n);
 }
@@ -81,21 +83,25 @@ static void light_tri_pdf__cube_face_half__one_over_pi_over_3(void **state)
 	(void)state;
 	const struct em_vec3 half[3] = { { -1, -1, 1 }, { 1, -1, 1 }, { 1, 1, 1 } };
 	struct em_vec3 o = em_vec3(0, 0, 0);
+	struct em_light_tri t;
+	em_light_tri_prepare(half, &t);
 	/* the face is 1 from the centre and its edges 2 long: by direction */
-	assert_near(em_light_tri_pdf(o, half, em_vec3(0.5, 0, 1)), 3 / EM_PI, 1e-12);
+	assert_near(em_light_tri_pdf(o, &t, em_vec3(0.5, 0, 1)), 3 / EM_PI, 1e-12);
 }
 
 static void light_tri_sample__points__on_the_triangle_with_the_hit_pdf(void **state)
 {
 	(void)state;
+	struct em_light_tri t;
+	em_light_tri_prepare(tri, &t);
 	for (int k = 0; k < NPOINTS; k++)
 		for (uint32_t i = 0; i < 1024; i++) {
 			double u[2], bary[2], pdf;
 			em_qmc_2d((uint64_t)k, i, 0, u);
-			assert_true(em_light_tri_sample(points[k], tri, u, bary, &pdf));
+			assert_true(em_light_tri_sample(points[k], &t, u, bary, &pdf));
 			assert_true(bary[0] >= 0 && bary[1] >= 0 && bary[0] + bary[1] <= 1 + 1e-12);
 			struct em_vec3 q = bary_point(tri, bary[0], bary[1]);
-			double want = em_light_tri_pdf(points[k], tri, q);
+			double want = em_light_tri_pdf(points[k], &t, q);
 			if (!(fabs(pdf - want) <= 1e-9 * want))
 				fail_msg("point %d sample %u: pdf %g, the hit path's %g", k, i, pdf,
 					 want);
@@ -125,10 +131,12 @@ static double estimate(struct em_vec3 p, struct em_vec3 n, const struct em_vec3 
 		       uint32_t count)
 {
 	double sum = 0;
+	struct em_light_tri t;
+	em_light_tri_prepare(v, &t);
 	for (uint32_t i = 0; i < count; i++) {
 		double u[2], bary[2], pdf;
 		em_qmc_2d(3, i, 0, u);
-		if (!em_light_tri_sample(p, v, u, bary, &pdf))
+		if (!em_light_tri_sample(p, &t, u, bary, &pdf))
 			continue;
 		struct em_vec3 w = em_vec3_sub(bary_point(v, bary[0], bary[1]), p);
 		em_vec3_unit(&w);

@@ -233,11 +233,16 @@ static enum em_err find_lights(struct em_bake *b)
 		int32_t mi = m->tri_mat[t];
 		if (mi < 0 || !emissive(b, (uint32_t)t))
 			continue; /* the default material emits nothing */
-		double power = 0.5 * em_vec3_len(bake_tri_cross(m, (uint32_t)t)) * e[mi];
+		struct em_light *l = &b->lights[b->nlights];
+		struct em_vec3 v[3];
+		for (int k = 0; k < 3; k++)
+			v[k] = bake_vertex(m, m->tri[3 * t + (size_t)k]);
+		em_light_tri_prepare(v, &l->g);
+		double power = 0.5 * sqrt(l->g.nn) * e[mi];
 		if (!(power > 0) || !isfinite(power))
 			continue; /* degenerate or dark: cannot be hit or sampled */
 		acc += power;
-		b->lights[b->nlights] = (uint32_t)t;
+		l->tri = (uint32_t)t;
 		b->light_cdf[b->nlights++] = acc;
 	}
 	free(e);

@@ -10,6 +10,7 @@
 #include "envmap/bake.h"
 #include "envmap/scene.h"
 #include "envmap/vec.h"
+#include "light.h"
 
 struct tex {
 	struct em_image img; /* linear RGBA */
@@ -26,7 +27,7 @@ struct em_bake {
 	const struct em_mesh *m;
 	struct em_scene *scene;
 	struct tex **kd_tex, **ke_tex; /* per material, NULL when none */
-	uint32_t *lights;              /* emissive triangles, ascending */
+	struct em_light *lights;       /* emissive triangles, ascending */
 	double *light_cdf;             /* cumulative power (light.c picks by
 					* it), ends at light_power */
 	size_t nlights;

@@ -29,20 +29,30 @@ static struct em_vec3 orthogonal(struct em_vec3 x, struct em_vec3 y)
 	return em_vec3_unit(&o) ? o : em_vec3(0, 0, 0);
 }
 
+void em_light_tri_prepare(const struct em_vec3 v[3], struct em_light_tri *t)
+{
+	for (int k = 0; k < 3; k++)
+		t->v[k] = v[k];
+	t->e1 = em_vec3_sub(v[1], v[0]);
+	t->e2 = em_vec3_sub(v[2], v[0]);
+	t->n = em_vec3_cross(t->e1, t->e2);
+	t->nn = em_vec3_dot(t->n, t->n);
+	struct em_vec3 e3 = em_vec3_sub(v[2], v[1]);
+	t->l2max = fmax(em_vec3_dot(t->e1, t->e1),
+			fmax(em_vec3_dot(t->e2, t->e2), em_vec3_dot(e3, e3)));
+}
+
 /* True when v seen from p is a spherical triangle of a solid angle that
  * direction sampling takes (light.h). The sampler and the pdf both ask
  * here, so the two always choose the same way. */
-static bool spherical(struct em_vec3 p, const struct em_vec3 v[3], struct spherical *s)
+static bool spherical(struct em_vec3 p, const struct em_light_tri *t, struct spherical *s)
 {
 	/* farther from its plane than its longest edge, a triangle is taken
 	 * by area, as Cycles does: 1/d^2 varies little over it, and on the
 	 * lit room the variance was the same at a fifth less time */
-	struct em_vec3 e0 = em_vec3_sub(v[1], v[0]), e1 = em_vec3_sub(v[2], v[0]),
-		       e2 = em_vec3_sub(v[2], v[1]), n = em_vec3_cross(e0, e1);
-	double l2 = em_vec3_dot(e0, e0), dn = em_vec3_dot(n, em_vec3_sub(v[0], p));
-	l2 = em_vec3_dot(e1, e1) > l2 ? em_vec3_dot(e1, e1) : l2;
-	l2 = em_vec3_dot(e2, e2) > l2 ? em_vec3_dot(e2, e2) : l2;
-	if (dn * dn >= l2 * em_vec3_dot(n, n))
+	const struct em_vec3 *v = t->v;
+	double dn = em_vec3_dot(t->n, em_vec3_sub(v[0], p));
+	if (dn * dn >= t->l2max * t->nn)
 		return false;
 	s->a = em_vec3_sub(v[0], p);
 	s->b = em_vec3_sub(v[1], p);
@@ -84,16 +94,15 @@ static struct em_vec3 arvo(const struct spherical *s, const double u[2])
 
 /* Barycentrics of v[1], v[2] where the ray from p along w meets v's
  * plane (Moller-Trumbore), clamped into the triangle against rounding. */
-static bool barycentric(struct em_vec3 p, const struct em_vec3 v[3], struct em_vec3 w,
+static bool barycentric(struct em_vec3 p, const struct em_light_tri *t, struct em_vec3 w,
 			double bary[2])
 {
-	struct em_vec3 e1 = em_vec3_sub(v[1], v[0]), e2 = em_vec3_sub(v[2], v[0]);
-	struct em_vec3 s1 = em_vec3_cross(w, e2), sv = em_vec3_sub(p, v[0]);
-	double div = em_vec3_dot(s1, e1);
+	struct em_vec3 s1 = em_vec3_cross(w, t->e2), sv = em_vec3_sub(p, t->v[0]);
+	double div = em_vec3_dot(s1, t->e1);
 	if (div == 0)
 		return false;
 	double b1 = clamp(em_vec3_dot(sv, s1) / div, 0, 1);
-	double b2 = clamp(em_vec3_dot(w, em_vec3_cross(sv, e1)) / div, 0, 1);
+	double b2 = clamp(em_vec3_dot(w, em_vec3_cross(sv, t->e1)) / div, 0, 1);
 	double sum = b1 + b2;
 	bary[0] = sum > 1 ? b1 / sum : b1;
 	bary[1] = sum > 1 ? b2 / sum : b2;
@@ -109,15 +118,14 @@ static struct em_vec3 tri_point(const struct em_vec3 v[3], const double bary[2])
 
 /* Uniform by area, per unit solid angle: d^2 / (cos * area) =
  * 2 |d|^3 / |n . d| with n the edges' cross product (twice the area). */
-static double area_pdf(struct em_vec3 p, const struct em_vec3 v[3], struct em_vec3 q)
+static double area_pdf(struct em_vec3 p, const struct em_light_tri *t, struct em_vec3 q)
 {
-	struct em_vec3 n = em_vec3_cross(em_vec3_sub(v[1], v[0]), em_vec3_sub(v[2], v[0]));
 	struct em_vec3 d = em_vec3_sub(q, p);
-	double nd = fabs(em_vec3_dot(n, d)), d2 = em_vec3_dot(d, d);
+	double nd = fabs(em_vec3_dot(t->n, d)), d2 = em_vec3_dot(d, d);
 	return nd > 0 ? 2 * d2 * sqrt(d2) / nd : 0;
 }
 
-bool em_light_tri_sample(struct em_vec3 p, const struct em_vec3 v[3], const double u[2],
+bool em_light_tri_sample(struct em_vec3 p, const struct em_light_tri *v, const double u[2],
 			 double bary[2], double *pdf)
 {
 	struct spherical s;
@@ -129,7 +137,7 @@ bool em_light_tri_sample(struct em_vec3 p, const struct em_vec3 v[3], const doub
 	}
 	double r = sqrt(u[0]);
 	double b[2] = { r * (1 - u[1]), r * u[1] };
-	double pa = area_pdf(p, v, tri_point(v, b));
+	double pa = area_pdf(p, v, tri_point(v->v, b));
 	if (!(pa > 0))
 		return false;
 	bary[0] = b[0];
@@ -138,20 +146,13 @@ bool em_light_tri_sample(struct em_vec3 p, const struct em_vec3 v[3], const doub
 	return true;
 }
 
-double em_light_tri_pdf(struct em_vec3 p, const struct em_vec3 v[3], struct em_vec3 q)
+double em_light_tri_pdf(struct em_vec3 p, const struct em_light_tri *v, struct em_vec3 q)
 {
 	struct spherical s;
 	return spherical(p, v, &s) ? 1 / s.area : area_pdf(p, v, q);
 }
 
 /* ---- the bake's emitters ---- */
-
-static void tri_vertices(const struct em_bake *b, uint32_t t, struct em_vec3 v[3])
-{
-	const uint32_t *ix = b->m->tri + 3 * (size_t)t;
-	for (int k = 0; k < 3; k++)
-		v[k] = bake_vertex(b->m, ix[k]);
-}
 
 /* The probability of picking light i: its share of the power. */
 static double pick_probability(const struct em_bake *b, size_t i)
@@ -174,13 +175,12 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, double u_pick,
 		else
 			hi = mid;
 	}
-	struct em_vec3 v[3];
 	double pdf;
-	s->tri = b->lights[lo];
-	tri_vertices(b, s->tri, v);
-	if (!em_light_tri_sample(p, v, u, s->bary, &pdf))
+	const struct em_light *l = &b->lights[lo];
+	s->tri = l->tri;
+	if (!em_light_tri_sample(p, &l->g, u, s->bary, &pdf))
 		return false;
-	s->q = tri_point(v, s->bary);
+	s->q = tri_point(l->g.v, s->bary);
 	s->pdf = pick_probability(b, lo) * pdf;
 	return true;
 }
@@ -191,14 +191,12 @@ double em_light_pdf(const struct em_bake *b, struct em_vec3 p, uint32_t tri, str
 	size_t lo = 0, hi = b->nlights;
 	while (lo < hi) {
 		size_t mid = (lo + hi) / 2;
-		if (b->lights[mid] < tri)
+		if (b->lights[mid].tri < tri)
 			lo = mid + 1;
 		else
 			hi = mid;
 	}
-	if (lo == b->nlights || b->lights[lo] != tri)
+	if (lo == b->nlights || b->lights[lo].tri != tri)
 		return 0;
-	struct em_vec3 v[3];
-	tri_vertices(b, tri, v);
-	return pick_probability(b, lo) * em_light_tri_pdf(p, v, q);
+	return pick_probability(b, lo) * em_light_tri_pdf(p, &b->lights[lo].g, q);
 }

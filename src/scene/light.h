@@ -22,14 +22,31 @@ struct em_bake;
 #define EM_LIGHT_SPHERICAL_MIN 3e-4
 #define EM_LIGHT_SPHERICAL_MAX 6.22
 
+/* What the sampler needs of a triangle, computed once per emitter: its
+ * vertices, edges from v[0], their cross product n (twice the area along
+ * the normal), |n|^2 and the longest edge squared. */
+struct em_light_tri {
+	struct em_vec3 v[3], e1, e2, n;
+	double nn, l2max;
+};
+
+/* t's data for the vertices v. */
+void em_light_tri_prepare(const struct em_vec3 v[3], struct em_light_tri *t);
+
+/* A bake's emitter: the triangle's index and its data. */
+struct em_light {
+	uint32_t tri;
+	struct em_light_tri g;
+};
+
 /* A point on triangle v seen from p, for u uniform in [0,1)^2: its
  * barycentric coordinates of v[1] and v[2] in bary, and the pdf of its
  * direction from p; false (nothing set) when p sees no area of it. */
-bool em_light_tri_sample(struct em_vec3 p, const struct em_vec3 v[3], const double u[2],
+bool em_light_tri_sample(struct em_vec3 p, const struct em_light_tri *v, const double u[2],
 			 double bary[2], double *pdf);
 /* The pdf em_light_tri_sample has for point q of triangle v seen from p
  * (0 when it cannot give q). */
-double em_light_tri_pdf(struct em_vec3 p, const struct em_vec3 v[3], struct em_vec3 q);
+double em_light_tri_pdf(struct em_vec3 p, const struct em_light_tri *v, struct em_vec3 q);
 
 struct em_light_sample {
 	uint32_t tri;     /* the emissive triangle */
