@@ -264,6 +264,21 @@ static void warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments(void
 	}
 }
 
+/* warp.h's sincos against libm's over its whole range, quadrant ends
+ * included, to a few ulps. */
+static void warp_sincos__zero_to_two_pi__libm_to_a_few_ulps(void **state)
+{
+	(void)state;
+	enum { COUNT = 100000 };
+	for (int i = 0; i <= COUNT; i++) {
+		double x = 2 * EM_PI * i / COUNT, sx, cx;
+		em_warp_sincos(x, &sx, &cx);
+		if (!(fabs(sx - sin(x)) <= 5e-16 && fabs(cx - cos(x)) <= 5e-16))
+			fail_msg("x %.17g: sin %.17g cos %.17g, libm %.17g %.17g", x, sx, cx,
+				 sin(x), cos(x));
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -273,6 +288,7 @@ int main(void)
 		cmocka_unit_test(light_tri_sample__irradiance_near_a_triangle__lambert_form_factor),
 		cmocka_unit_test(light_sample__two_emitters__picked_by_power_with_the_hit_pdf),
 		cmocka_unit_test(warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments),
+		cmocka_unit_test(warp_sincos__zero_to_two_pi__libm_to_a_few_ulps),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

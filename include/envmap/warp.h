@@ -27,16 +27,41 @@ static inline struct em_vec3 em_warp_to_world(struct em_vec3 t, struct em_vec3 b
 		       t.z * x + b.z * y + n.z * z);
 }
 
+/* sin and cos of x in [0, 2 pi] (the samplers' angles), a quarter of
+ * libm's sincos' instructions: x less the nearest multiple k of pi/2 (pi/2
+ * in two parts, so the remainder is exact to an ulp), Taylor series to
+ * r^16 on |r| <= pi/4 (truncation under 1e-16), the quadrant k's
+ * rotation. */
+static inline void em_warp_sincos(double x, double *s, double *c)
+{
+	int k = (int)(x * (2 / EM_PI) + 0.5);
+	double r = (x - k * 1.57079632673412561417) - k * 6.07710050650619224932e-11;
+	double r2 = r * r;
+	double sr = r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 +
+		    r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800 +
+		    r2 * (-1.0 / 1307674368000)))))));
+	double cr = 1 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
+		    r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200 +
+		    r2 * (1.0 / 20922789888000))))))));
+	switch (k & 3) {
+	case 0: *s = sr; *c = cr; break;
+	case 1: *s = cr; *c = -sr; break;
+	case 2: *s = -sr; *c = -cr; break;
+	default: *s = -cr; *c = sr; break;
+	}
+}
+
 /* A direction about unit n with density cos / pi for u uniform in
  * [0, 1)^2 (Malley's method: a uniform point of the unit disc, radius
  * sqrt(u[0]), lifted onto the hemisphere); u[0] alone sets the cosine,
  * sqrt(1 - u[0]). */
 static inline struct em_vec3 em_warp_cosine(struct em_vec3 n, const double u[2])
 {
-	double r = sqrt(u[0]), ph = 2 * EM_PI * u[1];
+	double r = sqrt(u[0]), sp, cp;
+	em_warp_sincos(2 * EM_PI * u[1], &sp, &cp);
 	struct em_vec3 t, b;
 	em_warp_frame(n, &t, &b);
-	return em_warp_to_world(t, b, n, r * cos(ph), r * sin(ph), sqrt(fmax(0.0, 1 - u[0])));
+	return em_warp_to_world(t, b, n, r * cp, r * sp, sqrt(fmax(0.0, 1 - u[0])));
 }
 
 #endif

@@ -7,6 +7,7 @@
 #include <math.h>
 
 #include "bake_impl.h"
+#include "envmap/warp.h"
 #include "light.h"
 
 /* Triangle v projected on the unit sphere around p: its vertices' unit
@@ -79,7 +80,8 @@ static struct em_vec3 arvo(const struct spherical *s, const double u[2])
 	double ca = em_vec3_dot(nab, nac) / norm;
 	double sa = fabs(em_vec3_dot(s->a, em_vec3_cross(s->b, s->c))) / norm;
 	/* sin and cos of A' - alpha */
-	double ap = u[0] * s->area, sap = sin(ap), cap = cos(ap);
+	double sap, cap;
+	em_warp_sincos(u[0] * s->area, &sap, &cap);
 	double sn = sap * ca - cap * sa, cs = cap * ca + sap * sa;
 	double k1 = cs - ca, k2 = sn + sa * em_vec3_dot(s->a, s->b);
 	double q = ((k2 * cs - k1 * sn) * ca - k2) / ((k2 * sn + k1 * cs) * sa);

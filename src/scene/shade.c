@@ -47,6 +47,34 @@ static void tri_uv(const struct em_mesh *m, uint32_t t, double u, double v,
 				uv[c] += w[k] * (double)m->uv[2 * (size_t)ix[k] + c];
 }
 
+/* The emitted radiance of triangle t at barycentrics u, v (of material
+ * mat, index mi, texture coordinates uv when have_uv). */
+static void emission_at(const struct em_bake *b, const struct em_material *mat, int32_t mi,
+			const double uv[2], bool have_uv, double ke[3])
+{
+	if (mi >= 0 && have_uv && b->ke_tex[mi]) {
+		double c[3];
+		tex_sample(b->ke_tex[mi], uv[0], uv[1], c);
+		for (int k = 0; k < 3; k++)
+			ke[k] = bake_ke_factor(mat, k) * c[k];
+		return;
+	}
+	for (int k = 0; k < 3; k++)
+		ke[k] = (double)mat->ke[k];
+}
+
+/* Only the emission of triangle t at u, v: what a light sample needs. */
+static void emission_of(const struct em_bake *b, uint32_t t, double u, double v, double ke[3])
+{
+	const struct em_mesh *m = b->m;
+	int32_t mi = m->tri_mat[t];
+	double uv[2] = { 0, 0 };
+	bool have_uv = m->tri_uv != NULL && mi >= 0 && b->ke_tex[mi];
+	if (have_uv)
+		tri_uv(m, t, u, v, uv);
+	emission_at(b, em_mesh_tri_material(m, t), mi, uv, have_uv, ke);
+}
+
 static void material_at(const struct em_bake *b, uint32_t t, double u, double v,
 			struct surf *s)
 {
@@ -59,7 +87,6 @@ static void material_at(const struct em_bake *b, uint32_t t, double u, double v,
 		tri_uv(m, t, u, v, uv);
 	for (int k = 0; k < 3; k++) {
 		s->kd[k] = (double)mat->kd[k];
-		s->ke[k] = (double)mat->ke[k];
 		s->ks[k] = (double)mat->ks[k];
 	}
 	if (mi >= 0 && have_uv && b->kd_tex[mi]) {
@@ -67,11 +94,7 @@ static void material_at(const struct em_bake *b, uint32_t t, double u, double v,
 		for (int k = 0; k < 3; k++)
 			s->kd[k] *= c[k];
 	}
-	if (mi >= 0 && have_uv && b->ke_tex[mi]) {
-		tex_sample(b->ke_tex[mi], uv[0], uv[1], c);
-		for (int k = 0; k < 3; k++)
-			s->ke[k] = bake_ke_factor(mat, k) * c[k];
-	}
+	emission_at(b, mat, mi, uv, have_uv, s->ke);
 	s->mirror = mat->illum == 3 || mat->illum == 5;
 	s->emits = s->ke[0] > 0 || s->ke[1] > 0 || s->ke[2] > 0;
 }
@@ -146,8 +169,9 @@ static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3
 	 * light by an absolute margin, whatever the distance */
 	struct em_vec3 wi = em_vec3_sub(ls.q, o);
 	double dist = em_vec3_len(wi);
-	if (!(dist > 2 * b->eps) || !em_vec3_unit(&wi))
+	if (!(dist > 2 * b->eps) || !isfinite(dist))
 		return;
+	wi = em_vec3_scale(wi, 1 / dist);
 	/* none below the geometric surface: BSDF sampling ends there too, and
 	 * MIS needs both strategies over the same directions */
 	double cx = em_vec3_dot(s->n, wi);
@@ -161,12 +185,14 @@ static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3
 	(*rays)++;
 	if (em_scene_occluded(b->scene, &sh))
 		return;
-	struct surf e;
-	material_at(b, ls.tri, ls.bary[0], ls.bary[1], &e);
+	double ke[3];
+	emission_of(b, ls.tri, ls.bary[0], ls.bary[1], ke);
+	/* f cos / pl times the power heuristic's pl^2 / (pl^2 + pb^2): one
+	 * division */
 	double pl = ls.pdf, pb = cx / EM_PI;
-	double w = pl * pl / (pl * pl + pb * pb);
+	double f = cx * pl / (EM_PI * (pl * pl + pb * pb));
 	for (int k = 0; k < 3; k++)
-		L[k] += beta[k] * s->kd[k] / EM_PI * e.ke[k] * cx / pl * w;
+		L[k] += beta[k] * s->kd[k] * ke[k] * f;
 }
 
 void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
