@@ -61,7 +61,7 @@ static inline struct em_vec3 em_warp_cosine(struct em_vec3 n, const double u[2])
 	em_warp_sincos(2 * EM_PI * u[1], &sp, &cp);
 	struct em_vec3 t, b;
 	em_warp_frame(n, &t, &b);
-	return em_warp_to_world(t, b, n, r * cp, r * sp, sqrt(fmax(0.0, 1 - u[0])));
+	return em_warp_to_world(t, b, n, r * cp, r * sp, sqrt(1 - u[0])); /* u[0] < 1 */
 }
 
 #endif

@@ -14,7 +14,7 @@
  * directions and its area (solid angle). */
 struct spherical {
 	struct em_vec3 a, b, c;
-	double area;
+	double area, triple; /* triple: |a . (b x c)| */
 };
 
 /* x clamped into [lo, hi] (fmax and fmin are library calls here). */
@@ -62,10 +62,10 @@ static bool spherical(struct em_vec3 p, const struct em_light_tri *t, struct sph
 		return false;
 	/* Van Oosterom and Strackee's formula: one atan2, accurate for
 	 * small triangles too (Girard's angle sum is not) */
-	double triple = fabs(em_vec3_dot(s->a, em_vec3_cross(s->b, s->c)));
+	s->triple = fabs(em_vec3_dot(s->a, em_vec3_cross(s->b, s->c)));
 	double den = 1 + em_vec3_dot(s->a, s->b) + em_vec3_dot(s->b, s->c) +
 		     em_vec3_dot(s->c, s->a);
-	s->area = 2 * atan2(triple, den);
+	s->area = 2 * atan2(s->triple, den);
 	return s->area >= EM_LIGHT_SPHERICAL_MIN && s->area <= EM_LIGHT_SPHERICAL_MAX;
 }
 
@@ -78,7 +78,7 @@ static struct em_vec3 arvo(const struct spherical *s, const double u[2])
 	struct em_vec3 nab = em_vec3_cross(s->a, s->b), nac = em_vec3_cross(s->a, s->c);
 	double norm = em_vec3_len(nab) * em_vec3_len(nac);
 	double ca = em_vec3_dot(nab, nac) / norm;
-	double sa = fabs(em_vec3_dot(s->a, em_vec3_cross(s->b, s->c))) / norm;
+	double sa = s->triple / norm;
 	/* sin and cos of A' - alpha */
 	double sap, cap;
 	em_warp_sincos(u[0] * s->area, &sap, &cap);

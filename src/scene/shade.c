@@ -150,9 +150,11 @@ void em_shade_background(const struct em_bake *b, struct em_vec3 dir, double out
  * roulette sharing one (one evaluation of the pair). */
 enum { DIM_LIGHT = 0, DIM_BSDF = 2, DIM_PICK_ROULETTE = 4, PATH_DIMS = 6 };
 
+/* (fmax is a library call here, twice per bounce: 1% of the bake) */
 static double max3(const double a[3])
 {
-	return fmax(a[0], fmax(a[1], a[2]));
+	double m = a[0] > a[1] ? a[0] : a[1];
+	return m > a[2] ? m : a[2];
 }
 
 /* Next-event estimation from a diffuse point whose rays leave from o:
@@ -250,7 +252,8 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			if (b->nlights)
 				direct(b, &s, o, uq[0], ul, beta, L, rays);
 			nd = em_warp_cosine(s.n, ub);
-			pdf_bsdf = fmax(em_vec3_dot(s.n, nd), 0.0) / EM_PI;
+			double cn = em_vec3_dot(s.n, nd);
+			pdf_bsdf = (cn > 0 ? cn : 0) / EM_PI;
 			if (em_vec3_dot(s.ng, nd) <= 0)
 				return; /* below the geometric surface */
 			for (int k = 0; k < 3; k++)
@@ -264,7 +267,8 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			 * throughput (compensations included) goes on more
 			 * often than by the throughput itself (Mitsuba's):
 			 * measured on the lit room, less variance for the time */
-			double q = fmin(1.0, sqrt(max3(beta)));
+			double q = sqrt(max3(beta));
+			q = q < 1 ? q : 1;
 			if (!(q > 0) || uq[1] >= q)
 				return;
 			for (int k = 0; k < 3; k++)
