@@ -91,11 +91,14 @@ enum em_err em_scene_build(struct em_scene **out, const struct em_mesh *m,
 	}
 	memcpy(v, m->pos, m->nverts * 3 * sizeof(float));
 	memcpy(ix, m->tri, m->ntris * 3 * sizeof(unsigned));
-	rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
+	/* MEDIUM (binned SAH), not HIGH (spatial splits): on a 1M-triangle
+	 * sphere it builds in a third of the time (2.5 -> 0.8 s) and traces
+	 * as fast, the same hits; a bake's BVH is used once */
+	rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_MEDIUM);
 	rtcCommitGeometry(geom);
 	rtcAttachGeometry(s->scene, geom);
 	rtcReleaseGeometry(geom);
-	rtcSetSceneBuildQuality(s->scene, RTC_BUILD_QUALITY_HIGH);
+	rtcSetSceneBuildQuality(s->scene, RTC_BUILD_QUALITY_MEDIUM);
 	rtcCommitScene(s->scene);
 	if (s->error[0] || rtcGetDeviceError(s->device) != RTC_ERROR_NONE) {
 		em_detail(detail, n, "%s", s->error[0] ? s->error : "embree: scene build failed");
