@@ -49,15 +49,6 @@ static inline struct em_vec3 bake_vertex(const struct em_mesh *m, uint32_t i)
 	return em_vec3_from_float(m->pos + 3 * (size_t)i);
 }
 
-/* (p1 - p0) x (p2 - p0) of triangle t: twice its area, along its normal. */
-static inline struct em_vec3 bake_tri_cross(const struct em_mesh *m, uint32_t t)
-{
-	const uint32_t *ix = m->tri + 3 * (size_t)t;
-	struct em_vec3 p0 = bake_vertex(m, ix[0]);
-	return em_vec3_cross(em_vec3_sub(bake_vertex(m, ix[1]), p0),
-			     em_vec3_sub(bake_vertex(m, ix[2]), p0));
-}
-
 /* Channel k of the factor a map_Ke texture is multiplied by: the
  * material's Ke, or 1 when that is black (the map alone). */
 static inline double bake_ke_factor(const struct em_material *mat, int k)
