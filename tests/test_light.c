@@ -2,7 +2,8 @@
  * to 1 over the triangle (a midpoint quadrature of the solid angle),
  * samples lie on the triangle with the pdf the hit path computes, the
  * irradiance it estimates next to and away from a triangle is Lambert's
- * polygon form factor, and a bake's lights are picked by power. */
+ * polygon form factor, and a bake's lights are picked by power; the
+ * tangent frame and cosine sampler of warp.h. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +15,7 @@
 #include "envmap/bake.h"
 #include "envmap/obj.h"
 #include "envmap/qmc.h"
+#include "envmap/warp.h"
 
 /* A 1 x 1 right triangle in the plane z = 0 (any winding: emission is
  * two-sided). */
@@ -46,6 +48,8 @@ static double pdf_integral(struct em_vec3 p, const struct em_vec3 v[3], int n)
 	struct em_vec3 nrm = em_vec3_cross(em_vec3_sub(v[1], v[0]), em_vec3_sub(v[2], v[0]));
 	double area = 0.5 * em_vec3_len(nrm), sum = 0;
 	em_vec3_unit(&nrm);
+	struct em_light_tri t;
+	em_light_tri_prepare(v, &t);
 	for (int i = 0; i < n; i++)
 		for (int j = 0; i + j < n; j++)
 			for (int up = 0; up < 2 && i + j + up < n; up++) {
@@ -55,7 +59,7 @@ static double pdf_integral(struct em_vec3 p, const struct em_vec3 v[3], int n)
 				struct em_vec3 q = bary_point(v, b1, b2), d = em_vec3_sub(q, p);
 				double d2 = em_vec3_dot(d, d);
 				double cosl = fabs(em_vec3_dot(nrm, d)) / sqrt(d2);
-				sum += em_light_tri_pdf(p, v, q) * cosl / d2;
+				sum += em_light_tri_pdf(p, &t, q) * cosl / d2;
 			}
 	return sum * area / ((double)n * n);
 }
@@ -79,21 +83,25 @@ static void light_tri_pdf__cube_face_half__one_over_pi_over_3(void **state)
 	(void)state;
 	const struct em_vec3 half[3] = { { -1, -1, 1 }, { 1, -1, 1 }, { 1, 1, 1 } };
 	struct em_vec3 o = em_vec3(0, 0, 0);
+	struct em_light_tri t;
+	em_light_tri_prepare(half, &t);
 	/* the face is 1 from the centre and its edges 2 long: by direction */
-	assert_near(em_light_tri_pdf(o, half, em_vec3(0.5, 0, 1)), 3 / EM_PI, 1e-12);
+	assert_near(em_light_tri_pdf(o, &t, em_vec3(0.5, 0, 1)), 3 / EM_PI, 1e-12);
 }
 
 static void light_tri_sample__points__on_the_triangle_with_the_hit_pdf(void **state)
 {
 	(void)state;
+	struct em_light_tri t;
+	em_light_tri_prepare(tri, &t);
 	for (int k = 0; k < NPOINTS; k++)
 		for (uint32_t i = 0; i < 1024; i++) {
 			double u[2], bary[2], pdf;
 			em_qmc_2d((uint64_t)k, i, 0, u);
-			assert_true(em_light_tri_sample(points[k], tri, u, bary, &pdf));
+			assert_true(em_light_tri_sample(points[k], &t, u, bary, &pdf));
 			assert_true(bary[0] >= 0 && bary[1] >= 0 && bary[0] + bary[1] <= 1 + 1e-12);
 			struct em_vec3 q = bary_point(tri, bary[0], bary[1]);
-			double want = em_light_tri_pdf(points[k], tri, q);
+			double want = em_light_tri_pdf(points[k], &t, q);
 			if (!(fabs(pdf - want) <= 1e-9 * want))
 				fail_msg("point %d sample %u: pdf %g, the hit path's %g", k, i, pdf,
 					 want);
@@ -121,15 +129,17 @@ static void light_tri_sample__awkward_triangles_and_points__finite_or_refused(vo
 			p = em_vec3_add(bary_point(v, 0.5, 0), em_vec3_scale(p, 1e-6));
 		if (t % 4 == 3) /* in the plane */
 			p = bary_point(v, 1.5 + r[9], r[10]);
+		struct em_light_tri lt;
+		em_light_tri_prepare(v, &lt);
 		for (uint32_t i = 0; i < 16; i++) {
 			double u[2], bary[2] = { -1, -1 }, pdf = -1;
 			em_qmc_2d((uint64_t)t, i, 0, u);
-			if (!em_light_tri_sample(p, v, u, bary, &pdf))
+			if (!em_light_tri_sample(p, &lt, u, bary, &pdf))
 				continue;
 			taken++;
 			assert_true(bary[0] >= 0 && bary[1] >= 0 && bary[0] + bary[1] <= 1 + 1e-12);
 			assert_true(isfinite(pdf) && pdf > 0);
-			double want = em_light_tri_pdf(p, v, bary_point(v, bary[0], bary[1]));
+			double want = em_light_tri_pdf(p, &lt, bary_point(v, bary[0], bary[1]));
 			assert_true(fabs(pdf - want) <= 1e-6 * want);
 		}
 	}
@@ -159,10 +169,12 @@ static double estimate(struct em_vec3 p, struct em_vec3 n, const struct em_vec3 
 		       uint32_t count)
 {
 	double sum = 0;
+	struct em_light_tri t;
+	em_light_tri_prepare(v, &t);
 	for (uint32_t i = 0; i < count; i++) {
 		double u[2], bary[2], pdf;
 		em_qmc_2d(3, i, 0, u);
-		if (!em_light_tri_sample(p, v, u, bary, &pdf))
+		if (!em_light_tri_sample(p, &t, u, bary, &pdf))
 			continue;
 		struct em_vec3 w = em_vec3_sub(bary_point(v, bary[0], bary[1]), p);
 		em_vec3_unit(&w);
@@ -251,6 +263,60 @@ static void light_sample__two_emitters__picked_by_power_with_the_hit_pdf(void **
 	rmdir(dir);
 }
 
+/* warp.h: the frame is orthonormal and right-handed at the poles, on
+ * the equator and between; cosine-weighted directions about n have the
+ * moments of the density cos / pi: E[cos] = 2/3, E[cos^2] = 1/2, and
+ * their mean direction is 2/3 n. */
+static void warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments(void **state)
+{
+	(void)state;
+	const struct em_vec3 ns[] = { { 0, 0, 1 }, { 0, 0, -1 }, { 0, 1, 0 }, { 1, 0, 0 },
+				      { 0.6, 0, -0.8 }, { 0.48, -0.6, 0.64 }, { 0, 1e-9, -1 } };
+	for (size_t i = 0; i < sizeof ns / sizeof *ns; i++) {
+		struct em_vec3 n = ns[i], t, b;
+		em_vec3_unit(&n);
+		em_warp_frame(n, &t, &b);
+		assert_near(em_vec3_dot(t, t), 1, 1e-12);
+		assert_near(em_vec3_dot(b, b), 1, 1e-12);
+		assert_near(em_vec3_dot(t, b), 0, 1e-12);
+		assert_near(em_vec3_dot(t, n), 0, 1e-12);
+		assert_near(em_vec3_dot(b, n), 0, 1e-12);
+		assert_near(em_vec3_dot(em_vec3_cross(t, b), n), 1, 1e-12);
+		enum { COUNT = 4096 };
+		double c1 = 0, c2 = 0;
+		struct em_vec3 mean = em_vec3(0, 0, 0);
+		for (uint32_t j = 0; j < COUNT; j++) {
+			double u[2];
+			em_qmc_2d(7, j, 0, u);
+			struct em_vec3 d = em_warp_cosine(n, u);
+			assert_near(em_vec3_dot(d, d), 1, 1e-12);
+			double c = em_vec3_dot(d, n);
+			assert_true(c >= 0);
+			c1 += c / COUNT;
+			c2 += c * c / COUNT;
+			mean = em_vec3_add(mean, em_vec3_scale(d, 1.0 / COUNT));
+		}
+		assert_near(c1, 2.0 / 3, 1e-4);
+		assert_near(c2, 0.5, 1e-4);
+		assert_near(em_vec3_len(em_vec3_sub(mean, em_vec3_scale(n, 2.0 / 3))), 0, 1e-3);
+	}
+}
+
+/* warp.h's sincos against libm's over its whole range, quadrant ends
+ * included, to a few ulps. */
+static void warp_sincos__zero_to_two_pi__libm_to_a_few_ulps(void **state)
+{
+	(void)state;
+	enum { COUNT = 100000 };
+	for (int i = 0; i <= COUNT; i++) {
+		double x = 2 * EM_PI * i / COUNT, sx, cx;
+		em_warp_sincos(x, &sx, &cx);
+		if (!(fabs(sx - sin(x)) <= 5e-16 && fabs(cx - cos(x)) <= 5e-16))
+			fail_msg("x %.17g: sin %.17g cos %.17g, libm %.17g %.17g", x, sx, cx,
+				 sin(x), cos(x));
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -260,6 +326,8 @@ int main(void)
 		cmocka_unit_test(light_tri_sample__awkward_triangles_and_points__finite_or_refused),
 		cmocka_unit_test(light_tri_sample__irradiance_near_a_triangle__lambert_form_factor),
 		cmocka_unit_test(light_sample__two_emitters__picked_by_power_with_the_hit_pdf),
+		cmocka_unit_test(warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments),
+		cmocka_unit_test(warp_sincos__zero_to_two_pi__libm_to_a_few_ulps),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -7,6 +7,7 @@
 #include "envmap/num.h"
 #include "envmap/qmc.h"
 #include "envmap/truth.h"
+#include "envmap/warp.h"
 
 enum em_err em_mat_parse(const char *s, struct em_mat *out)
 {
@@ -31,34 +32,6 @@ enum em_err em_mat_parse(const char *s, struct em_mat *out)
 	}
 	*out = m;
 	return EM_OK;
-}
-
-/* A right-handed tangent frame t, b about unit n (Duff et al. 2017,
- * "Building an Orthonormal Basis, Revisited": no branch on a pole). */
-struct frame {
-	struct em_vec3 t, b, n;
-};
-
-static struct frame frame_about(struct em_vec3 n)
-{
-	double s = copysign(1.0, n.z), a = -1.0 / (s + n.z), k = n.x * n.y * a;
-	struct frame f = { em_vec3(1.0 + s * n.x * n.x * a, s * k, -s * n.x),
-			   em_vec3(k, s + n.y * n.y * a, -n.y), n };
-	return f;
-}
-
-static struct em_vec3 to_world(const struct frame *f, struct em_vec3 v)
-{
-	return em_vec3_add(em_vec3_add(em_vec3_scale(f->t, v.x), em_vec3_scale(f->b, v.y)),
-			   em_vec3_scale(f->n, v.z));
-}
-
-/* Cosine-weighted direction about z (Malley: a uniform disc point lifted
- * to the hemisphere), pdf n.l / pi. */
-static struct em_vec3 cosine_local(const double u[2])
-{
-	double r = sqrt(u[0]), ph = 2.0 * EM_PI * u[1];
-	return em_vec3(r * cos(ph), r * sin(ph), sqrt(fmax(0.0, 1.0 - u[0])));
 }
 
 /* A GGX normal visible from v (tangent space, v.z > 0) with density
@@ -115,9 +88,9 @@ void em_truth_shade(const struct em_mat *m, em_truth_radiance_fn f, const void *
 	out[0] = out[1] = out[2] = 0.0;
 	if (spp == 0)
 		return;
-	struct frame fr = frame_about(n);
-	struct em_vec3 v = em_vec3(em_vec3_dot(wo, fr.t), em_vec3_dot(wo, fr.b),
-				   em_vec3_dot(wo, n));
+	struct em_vec3 t, bt;
+	em_warp_frame(n, &t, &bt);
+	struct em_vec3 v = em_vec3(em_vec3_dot(wo, t), em_vec3_dot(wo, bt), em_vec3_dot(wo, n));
 	double alpha = m->roughness * m->roughness;
 	struct em_vec3 r;
 	if (m->kind == EM_MAT_MIRROR &&
@@ -133,15 +106,15 @@ void em_truth_shade(const struct em_mat *m, em_truth_radiance_fn f, const void *
 		} else if (m->kind == EM_MAT_LAMBERT) {
 			/* weight albedo / pi n.l / pdf = albedo, applied below */
 			em_qmc_2d(key, index, dim0, u);
-			f(ctx, p, to_world(&fr, cosine_local(u)), key, index,
-			  dim0 + EM_TRUTH_DIMS, L);
+			f(ctx, p, em_warp_cosine(n, u), key, index, dim0 + EM_TRUTH_DIMS, L);
 		} else {
 			em_qmc_2d(key, index, dim0, u);
 			struct em_vec3 h = ggx_sample_vndf(v, alpha, u);
 			struct em_vec3 l = em_vec3_sub(em_vec3_scale(h, 2.0 * em_vec3_dot(v, h)), v);
 			if (ggx_weight(v, l, h, alpha, m->color, w) == 0.0)
 				continue;
-			f(ctx, p, to_world(&fr, l), key, index, dim0 + EM_TRUTH_DIMS, L);
+			f(ctx, p, em_warp_to_world(t, bt, n, l.x, l.y, l.z), key, index,
+			  dim0 + EM_TRUTH_DIMS, L);
 		}
 		for (int k = 0; k < 3; k++)
 			sum[k] += w[k] * L[k];

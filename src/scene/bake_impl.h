@@ -10,6 +10,7 @@
 #include "envmap/bake.h"
 #include "envmap/scene.h"
 #include "envmap/vec.h"
+#include "light.h"
 
 struct tex {
 	struct em_image img; /* linear RGBA */
@@ -26,7 +27,7 @@ struct em_bake {
 	const struct em_mesh *m;
 	struct em_scene *scene;
 	struct tex **kd_tex, **ke_tex; /* per material, NULL when none */
-	uint32_t *lights;              /* emissive triangles, ascending */
+	struct em_light *lights;       /* emissive triangles, ascending */
 	double *light_cdf;             /* cumulative power (light.c picks by
 					* it), ends at light_power */
 	size_t nlights;
@@ -46,15 +47,6 @@ struct surf {
 static inline struct em_vec3 bake_vertex(const struct em_mesh *m, uint32_t i)
 {
 	return em_vec3_from_float(m->pos + 3 * (size_t)i);
-}
-
-/* (p1 - p0) x (p2 - p0) of triangle t: twice its area, along its normal. */
-static inline struct em_vec3 bake_tri_cross(const struct em_mesh *m, uint32_t t)
-{
-	const uint32_t *ix = m->tri + 3 * (size_t)t;
-	struct em_vec3 p0 = bake_vertex(m, ix[0]);
-	return em_vec3_cross(em_vec3_sub(bake_vertex(m, ix[1]), p0),
-			     em_vec3_sub(bake_vertex(m, ix[2]), p0));
 }
 
 /* Channel k of the factor a map_Ke texture is multiplied by: the

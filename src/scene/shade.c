@@ -10,6 +10,7 @@
 
 #include "bake_impl.h"
 #include "envmap/qmc.h"
+#include "envmap/warp.h"
 #include "light.h"
 
 /* Bilinear, repeating, v up (OBJ's texture coordinates). */
@@ -46,6 +47,34 @@ static void tri_uv(const struct em_mesh *m, uint32_t t, double u, double v,
 				uv[c] += w[k] * (double)m->uv[2 * (size_t)ix[k] + c];
 }
 
+/* The emitted radiance of triangle t at barycentrics u, v (of material
+ * mat, index mi, texture coordinates uv when have_uv). */
+static void emission_at(const struct em_bake *b, const struct em_material *mat, int32_t mi,
+			const double uv[2], bool have_uv, double ke[3])
+{
+	if (mi >= 0 && have_uv && b->ke_tex[mi]) {
+		double c[3];
+		tex_sample(b->ke_tex[mi], uv[0], uv[1], c);
+		for (int k = 0; k < 3; k++)
+			ke[k] = bake_ke_factor(mat, k) * c[k];
+		return;
+	}
+	for (int k = 0; k < 3; k++)
+		ke[k] = (double)mat->ke[k];
+}
+
+/* Only the emission of triangle t at u, v: what a light sample needs. */
+static void emission_of(const struct em_bake *b, uint32_t t, double u, double v, double ke[3])
+{
+	const struct em_mesh *m = b->m;
+	int32_t mi = m->tri_mat[t];
+	double uv[2] = { 0, 0 };
+	bool have_uv = m->tri_uv != NULL && mi >= 0 && b->ke_tex[mi];
+	if (have_uv)
+		tri_uv(m, t, u, v, uv);
+	emission_at(b, em_mesh_tri_material(m, t), mi, uv, have_uv, ke);
+}
+
 static void material_at(const struct em_bake *b, uint32_t t, double u, double v,
 			struct surf *s)
 {
@@ -58,7 +87,6 @@ static void material_at(const struct em_bake *b, uint32_t t, double u, double v,
 		tri_uv(m, t, u, v, uv);
 	for (int k = 0; k < 3; k++) {
 		s->kd[k] = (double)mat->kd[k];
-		s->ke[k] = (double)mat->ke[k];
 		s->ks[k] = (double)mat->ks[k];
 	}
 	if (mi >= 0 && have_uv && b->kd_tex[mi]) {
@@ -66,11 +94,7 @@ static void material_at(const struct em_bake *b, uint32_t t, double u, double v,
 		for (int k = 0; k < 3; k++)
 			s->kd[k] *= c[k];
 	}
-	if (mi >= 0 && have_uv && b->ke_tex[mi]) {
-		tex_sample(b->ke_tex[mi], uv[0], uv[1], c);
-		for (int k = 0; k < 3; k++)
-			s->ke[k] = bake_ke_factor(mat, k) * c[k];
-	}
+	emission_at(b, mat, mi, uv, have_uv, s->ke);
 	s->mirror = mat->illum == 3 || mat->illum == 5;
 	s->emits = s->ke[0] > 0 || s->ke[1] > 0 || s->ke[2] > 0;
 }
@@ -126,9 +150,11 @@ void em_shade_background(const struct em_bake *b, struct em_vec3 dir, double out
  * roulette sharing one (one evaluation of the pair). */
 enum { DIM_LIGHT = 0, DIM_BSDF = 2, DIM_PICK_ROULETTE = 4, PATH_DIMS = 6 };
 
+/* (fmax is a library call here, twice per bounce: 1% of the bake) */
 static double max3(const double a[3])
 {
-	return fmax(a[0], fmax(a[1], a[2]));
+	double m = a[0] > a[1] ? a[0] : a[1];
+	return m > a[2] ? m : a[2];
 }
 
 /* Next-event estimation from a diffuse point whose rays leave from o:
@@ -145,8 +171,9 @@ static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3
 	 * light by an absolute margin, whatever the distance */
 	struct em_vec3 wi = em_vec3_sub(ls.q, o);
 	double dist = em_vec3_len(wi);
-	if (!(dist > 2 * b->eps) || !em_vec3_unit(&wi))
+	if (!(dist > 2 * b->eps) || !isfinite(dist))
 		return;
+	wi = em_vec3_scale(wi, 1 / dist);
 	/* none below the geometric surface: BSDF sampling ends there too, and
 	 * MIS needs both strategies over the same directions */
 	double cx = em_vec3_dot(s->n, wi);
@@ -160,23 +187,14 @@ static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3
 	(*rays)++;
 	if (em_scene_occluded(b->scene, &sh))
 		return;
-	struct surf e;
-	material_at(b, ls.tri, ls.bary[0], ls.bary[1], &e);
+	double ke[3];
+	emission_of(b, ls.tri, ls.bary[0], ls.bary[1], ke);
+	/* f cos / pl times the power heuristic's pl^2 / (pl^2 + pb^2): one
+	 * division */
 	double pl = ls.pdf, pb = cx / EM_PI;
-	double w = pl * pl / (pl * pl + pb * pb);
+	double f = cx * pl / (EM_PI * (pl * pl + pb * pb));
 	for (int k = 0; k < 3; k++)
-		L[k] += beta[k] * s->kd[k] / EM_PI * e.ke[k] * cx / pl * w;
-}
-
-static struct em_vec3 cosine_dir(struct em_vec3 n, const double u[2])
-{
-	double u1 = u[0], u2 = u[1], rr = sqrt(u1), ph = 2 * EM_PI * u2;
-	double x = rr * cos(ph), y = rr * sin(ph), z = sqrt(fmax(0.0, 1 - u1));
-	struct em_vec3 t = em_vec3_cross(n, fabs(n.x) > 0.9 ? em_vec3(0, 1, 0) : em_vec3(1, 0, 0));
-	em_vec3_unit(&t);
-	struct em_vec3 bt = em_vec3_cross(n, t);
-	return em_vec3_add(em_vec3_add(em_vec3_scale(t, x), em_vec3_scale(bt, y)),
-			   em_vec3_scale(n, z));
+		L[k] += beta[k] * s->kd[k] * ke[k] * f;
 }
 
 void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
@@ -233,8 +251,9 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			em_qmc_2d(key, index, d + DIM_BSDF, ub);
 			if (b->nlights)
 				direct(b, &s, o, uq[0], ul, beta, L, rays);
-			nd = cosine_dir(s.n, ub);
-			pdf_bsdf = fmax(em_vec3_dot(s.n, nd), 0.0) / EM_PI;
+			nd = em_warp_cosine(s.n, ub);
+			double cn = em_vec3_dot(s.n, nd);
+			pdf_bsdf = (cn > 0 ? cn : 0) / EM_PI;
 			if (em_vec3_dot(s.ng, nd) <= 0)
 				return; /* below the geometric surface */
 			for (int k = 0; k < 3; k++)
@@ -248,7 +267,8 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			 * throughput (compensations included) goes on more
 			 * often than by the throughput itself (Mitsuba's):
 			 * measured on the lit room, less variance for the time */
-			double q = fmin(1.0, sqrt(max3(beta)));
+			double q = sqrt(max3(beta));
+			q = q < 1 ? q : 1;
 			if (!(q > 0) || uq[1] >= q)
 				return;
 			for (int k = 0; k < 3; k++)
