@@ -129,7 +129,12 @@ void em_render_free(struct em_render *r);
  * radiance times scale, alpha 1 on the object and on a map or colour
  * background, 0 where the background is none. Threads over rows; the
  * same bits with any number of threads. EM_ERR_NOMEM. */
-enum em_err em_render_image(const struct em_render *r, struct em_image *out);
+enum em_err em_render_image(struct em_render *r, struct em_image *out);
+/* Rows y0 .. y0 + n - 1 of that image into buf (n rows of RGBA floats),
+ * the same bits: for a writer that pulls bands (em_rows_stream_open),
+ * encoding one band while the next renders. One call at a time on r (its
+ * threads' buffers are r's). EM_ERR_RANGE, EM_ERR_NOMEM. */
+enum em_err em_render_rows(struct em_render *r, int y0, int n, float *buf);
 
 /* ---- previews: what --sheet shows of a map ---- */
 

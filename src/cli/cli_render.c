@@ -10,6 +10,7 @@
 #include "envmap/bake.h"
 #include "envmap/clock.h"
 #include "envmap/render.h"
+#include "envmap/resample.h"
 #include "envmap/sheet.h"
 
 enum {
@@ -313,13 +314,19 @@ static int run_sheet(struct render *r)
 	return rc;
 }
 
+/* A band of the picture, on the read-ahead's thread: it renders while
+ * the writer encodes the band before. */
+static enum em_err render_rows(void *ctx, int y0, int n, float *buf)
+{
+	return em_render_rows(ctx, y0, n, buf);
+}
+
 static int run_one(struct render *r)
 {
 	struct cli_map m = { .quiet = r->out.quiet };
 	struct em_mesh obj, scene;
 	struct em_bake *bake = NULL;
 	struct em_render *ren = NULL;
-	struct em_image img = { 0, 0, NULL };
 	bool have_obj = false, have_scene = false;
 	double t0 = em_clock_now();
 	memset(&obj, 0, sizeof obj);
@@ -344,26 +351,33 @@ static int run_one(struct render *r)
 			rc = cli_diag_error(&d, r->truth, e);
 		r->ro.light = EM_LIGHT_SCENE;
 	}
-	double t1 = em_clock_now();
+	double t1 = em_clock_now(), render_s = 0.0;
+	int w = r->ro.view.width, h = r->ro.view.height;
+	struct em_resample_stream *ahead = NULL;
 	if (rc == EM_EXIT_OK) {
 		enum em_err e = em_render_create(&ren, &r->ro, m.sampler, have_obj ? &obj : NULL,
 						 bake);
 		if (e == EM_OK)
-			e = em_render_image(ren, &img);
+			e = em_rows_stream_open(&ahead, render_rows, ren, w, 0, h);
 		if (e != EM_OK) {
 			em_error("'%s': %s", have_obj ? r->object : r->nmaps ? r->maps[0] : r->truth,
 				 em_err_str(e));
 			rc = EM_EXIT_FAIL;
 		}
 	}
-	double t2 = em_clock_now();
-	if (rc == EM_EXIT_OK)
-		rc = cli_output_save_image(&r->out, &img);
+	if (rc == EM_EXIT_OK) {
+		/* the picture is not a map: the writer reads only its size
+		 * (exr_envmap -1 records no layout) */
+		struct em_layout_geom g = { .layout = EM_LAYOUT_SPHERE, .width = w, .height = h };
+		struct em_rows rows = { w, h, em_resample_stream_get, ahead };
+		rc = cli_output_write_rows(&r->out, r->out.path, &g, &rows);
+		render_s = em_resample_stream_seconds(ahead);
+	}
+	em_resample_stream_close(ahead);
 	if (rc == EM_EXIT_OK && r->out.stats)
-		fprintf(stderr, "envmap: stats: '%s' %dx%d: load %.3f s, render %.3f s, "
-			"write %.3f s\n", r->out.path, img.width, img.height, t1 - t0, t2 - t1,
-			em_clock_now() - t2);
-	em_image_release(&img);
+		fprintf(stderr, "envmap: stats: '%s' %dx%d: load %.3f s, render %.3f s (one band "
+			"ahead of the writer), total with writing %.3f s\n", r->out.path, w, h,
+			t1 - t0, render_s, em_clock_now() - t1);
 	em_render_free(ren);
 	em_bake_free(bake);
 	if (have_scene)

@@ -5,10 +5,71 @@
  * by tracing the neighbours: the ball's curvature and a mesh's shading
  * normals alike), so a small ball reads the map's coarse levels. */
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "render_def.h"
+
+/* A surface point of the object (unit-ball frame). */
+struct surf {
+	bool hit;
+	struct em_vec3 p, n, refl; /* n: unit, facing the ray */
+	struct em_vec3 wo;         /* towards the viewer: -ray */
+};
+
+/* A row's buffers (a thread's, kept across calls in its slot). */
+struct em_render_row {
+	struct em_vec3 *org, *dir; /* K per pixel */
+	struct surf *s;
+	struct em_ray *rays;       /* meshes only */
+	struct em_hit *hits;
+	struct em_render_tap *tap; /* one per pixel */
+	double *rgba;
+	int *alt;                  /* a neighbour's slot, or its opposite's */
+	struct em_vec3 *td;        /* the taps of one sampler, gathered */
+	float *tfp, *trgba;
+	int *ti;
+};
+
+static void row_free(struct em_render_row *b)
+{
+	free(b->org);
+	free(b->s);
+	free(b->rays);
+	free(b->hits);
+	free(b->tap);
+	free(b->rgba);
+	free(b->alt);
+	free(b->td);
+	free(b->tfp);
+	free(b->trgba);
+	free(b->ti);
+}
+
+static bool row_alloc(struct em_render_row *b, int w, int k, bool mesh)
+{
+	size_t n = (size_t)w * (size_t)k;
+	memset(b, 0, sizeof *b);
+	b->org = malloc(2 * n * sizeof *b->org);
+	b->s = malloc(n * sizeof *b->s);
+	b->rays = mesh ? malloc(n * sizeof *b->rays) : NULL;
+	b->hits = mesh ? malloc(n * sizeof *b->hits) : NULL;
+	b->tap = malloc((size_t)w * sizeof *b->tap);
+	b->rgba = malloc(4 * (size_t)w * sizeof *b->rgba);
+	b->alt = malloc(n * sizeof *b->alt);
+	b->td = malloc((size_t)w * sizeof *b->td);
+	b->tfp = malloc((size_t)w * sizeof *b->tfp);
+	b->trgba = malloc(4 * (size_t)w * sizeof *b->trgba);
+	b->ti = malloc((size_t)w * sizeof *b->ti);
+	b->dir = b->org ? b->org + n : NULL;
+	if (!b->org || !b->s || (mesh && (!b->rays || !b->hits)) || !b->tap || !b->rgba ||
+	    !b->alt || !b->td || !b->tfp || !b->trgba || !b->ti) {
+		row_free(b);
+		return false;
+	}
+	return true;
+}
 
 void em_render_opts_init(struct em_render_opts *o)
 {
@@ -70,9 +131,11 @@ enum em_err em_render_create(struct em_render **out, const struct em_render_opts
 	if (!r)
 		return EM_ERR_NOMEM;
 	r->o = *o;
+	r->nslots = omp_get_max_threads();
+	r->slots = calloc((size_t)r->nslots, sizeof *r->slots);
 	r->map = map;
 	r->scene = scene;
-	enum em_err e = mesh ? build_mesh(r, mesh) : EM_OK;
+	enum em_err e = !r->slots ? EM_ERR_NOMEM : mesh ? build_mesh(r, mesh) : EM_OK;
 	if (e == EM_OK && o->light == EM_LIGHT_MAP)
 		e = em_render_shade_init(r);
 	if (e != EM_OK) {
@@ -89,15 +152,11 @@ void em_render_free(struct em_render *r)
 		return;
 	em_render_shade_release(r);
 	em_scene_free(r->bvh);
+	for (int t = 0; t < r->nslots; t++)
+		row_free(&r->slots[t]);
+	free(r->slots);
 	free(r);
 }
-
-/* A surface point of the object (unit-ball frame). */
-struct surf {
-	bool hit;
-	struct em_vec3 p, n, refl; /* n: unit, facing the ray */
-	struct em_vec3 wo;         /* towards the viewer: -ray */
-};
 
 static void sphere_hit(struct em_vec3 o, struct em_vec3 d, struct surf *s)
 {
@@ -218,61 +277,8 @@ static void shade(const struct em_render *r, const struct surf *s, double fp, ui
 			       (uint32_t)r->o.spp, 0, rgb);
 }
 
-/* A row's buffers. */
-struct row {
-	struct em_vec3 *org, *dir; /* K per pixel */
-	struct surf *s;
-	struct em_ray *rays;       /* meshes only */
-	struct em_hit *hits;
-	struct em_render_tap *tap; /* one per pixel */
-	double *rgba;
-	int *alt;                  /* a neighbour's slot, or its opposite's */
-	struct em_vec3 *td;        /* the taps of one sampler, gathered */
-	float *tfp, *trgba;
-	int *ti;
-};
-
-static void row_free(struct row *b)
-{
-	free(b->org);
-	free(b->s);
-	free(b->rays);
-	free(b->hits);
-	free(b->tap);
-	free(b->rgba);
-	free(b->alt);
-	free(b->td);
-	free(b->tfp);
-	free(b->trgba);
-	free(b->ti);
-}
-
-static bool row_alloc(struct row *b, int w, int k, bool mesh)
-{
-	size_t n = (size_t)w * (size_t)k;
-	memset(b, 0, sizeof *b);
-	b->org = malloc(2 * n * sizeof *b->org);
-	b->s = malloc(n * sizeof *b->s);
-	b->rays = mesh ? malloc(n * sizeof *b->rays) : NULL;
-	b->hits = mesh ? malloc(n * sizeof *b->hits) : NULL;
-	b->tap = malloc((size_t)w * sizeof *b->tap);
-	b->rgba = malloc(4 * (size_t)w * sizeof *b->rgba);
-	b->alt = malloc(n * sizeof *b->alt);
-	b->td = malloc((size_t)w * sizeof *b->td);
-	b->tfp = malloc((size_t)w * sizeof *b->tfp);
-	b->trgba = malloc(4 * (size_t)w * sizeof *b->trgba);
-	b->ti = malloc((size_t)w * sizeof *b->ti);
-	b->dir = b->org ? b->org + n : NULL;
-	if (!b->org || !b->s || (mesh && (!b->rays || !b->hits)) || !b->tap || !b->rgba ||
-	    !b->alt || !b->td || !b->tfp || !b->trgba || !b->ti) {
-		row_free(b);
-		return false;
-	}
-	return true;
-}
-
 /* The row's taps, a sampler and filter at a time, into rgba. */
-static void read_taps(struct row *b, int w)
+static void read_taps(struct em_render_row *b, int w)
 {
 	for (int x0 = 0; x0 < w; x0++) {
 		const struct em_sampler *s = b->tap[x0].s;
@@ -306,11 +312,11 @@ static bool needs_footprint(const struct em_render *r)
 /* Row y into px (b: the thread's buffers): each pixel's ray and, for a
  * footprint, its neighbours' right and down (at the silhouette, where
  * one misses, left or up instead). */
-static void render_row(const struct em_render *r, int y, struct row *bp, float *px)
+static void render_row(const struct em_render *r, int y, struct em_render_row *bp, float *px)
 {
 	const struct em_view *v = &r->o.view;
 	int w = v->width, K = needs_footprint(r) ? 3 : 1;
-	struct row b = *bp;
+	struct em_render_row b = *bp;
 	for (int x = 0; x < w; x++)
 		for (int k = 0; k < K; k++)
 			em_view_ray(v, x + 0.5 + (k == 1), y + 0.5 + (k == 2), &b.org[K * x + k],
@@ -360,34 +366,41 @@ static void render_row(const struct em_render *r, int y, struct row *bp, float *
 		px[x] = (float)(b.rgba[x] * (x % 4 == 3 ? 1.0 : (double)r->o.scale));
 }
 
-enum em_err em_render_image(const struct em_render *r, struct em_image *out)
+enum em_err em_render_rows(struct em_render *r, int y0, int n, float *buf)
 {
 	const struct em_view *v = &r->o.view;
-	enum em_err e = em_image_init(out, v->width, v->height, EM_IMAGE_MAX_TEXELS);
-	if (e != EM_OK)
-		return e;
+	if (y0 < 0 || n < 0 || y0 + n > v->height)
+		return EM_ERR_RANGE;
 	int fail = 0;
-	/* a row's buffers a thread, allocated once: a megabyte a row would
-	 * be fresh pages (glibc maps blocks that large) to zero every row */
 	#pragma omp parallel
 	{
-		struct row b;
+		/* a thread's row buffers live in its slot from one band to the
+		 * next: a megabyte a row would be fresh pages (glibc maps
+		 * blocks that large) to zero every band */
+		int t = omp_get_thread_num();
+		struct em_render_row own = { 0 }, *b = t < r->nslots ? &r->slots[t] : &own;
 		/* 3 rays a pixel and room for 2 more (the silhouette's) */
-		bool ok = row_alloc(&b, v->width, needs_footprint(r) ? 5 : 1, r->bvh != NULL);
+		bool ok = b->s || row_alloc(b, v->width, needs_footprint(r) ? 5 : 1, r->bvh != NULL);
 		if (!ok) {
 			#pragma omp atomic write
 			fail = 1;
 		}
 		#pragma omp for schedule(dynamic, 1)
-		for (int y = 0; y < v->height; y++)
+		for (int y = y0; y < y0 + n; y++)
 			if (ok)
-				render_row(r, y, &b, em_image_at(out, 0, y));
-		if (ok)
-			row_free(&b);
+				render_row(r, y, b, buf + (size_t)4 * (size_t)v->width * (size_t)(y - y0));
+		row_free(&own);
 	}
-	if (fail) {
+	return fail ? EM_ERR_NOMEM : EM_OK;
+}
+
+enum em_err em_render_image(struct em_render *r, struct em_image *out)
+{
+	const struct em_view *v = &r->o.view;
+	enum em_err e = em_image_init(out, v->width, v->height, EM_IMAGE_MAX_TEXELS);
+	if (e == EM_OK)
+		e = em_render_rows(r, 0, v->height, out->px);
+	if (e != EM_OK)
 		em_image_release(out);
-		return EM_ERR_NOMEM;
-	}
-	return EM_OK;
+	return e;
 }

@@ -22,6 +22,9 @@ struct em_render {
 	struct em_sampler *level;       /* GGX: the prefiltered level; Lambert:
 					 * E / pi; NULL: the map itself */
 	double dfg[EM_RENDER_DFG_N][2]; /* GGX: scale and bias at n.v = (i + 1/2) / N */
+	struct em_render_row *slots;    /* an OpenMP thread's row buffers, by its
+					 * number; allocated by its first band */
+	int nslots;
 };
 
 /* src resampled (area filter) into a cube of face `face` (the faces
