@@ -53,6 +53,9 @@ static void set_coverage(struct em_sampler *s)
 		}
 }
 
+/* texels of a level from which its filtering is shared by the threads */
+#define MIPS_PARALLEL (1 << 16)
+
 /* The pyramid by 2 x 2 box filtering. Level 0's coverage (alpha 1 where
  * it is not a disc) is set on the way, in the pass that reads it anyway:
  * one pass over a big input fewer than set_coverage. */
@@ -76,7 +79,9 @@ static enum em_err build_mips(struct em_sampler *s)
 			*dst = (struct plane){ buf, 4, 4 * (ptrdiff_t)w, w, h,
 					       (double)w / s->pl[f][0].w,
 					       (double)h / s->pl[f][0].h };
-			#pragma omp parallel for schedule(static)
+			/* a small level in the caller alone: a team costs more
+			 * than its work, and its threads spin on after it */
+			#pragma omp parallel for schedule(static) if ((size_t)w * (size_t)h >= MIPS_PARALLEL)
 			for (int j = 0; j < h; j++)
 				for (int i = 0; i < w; i++) {
 					int i0 = 2 * i, j0 = 2 * j;
