@@ -4,6 +4,7 @@
  * Lambert, the prefiltered irradiance E / pi. And the box proxy. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "envmap/dfg.h"
 #include "envmap/prefilter.h"
@@ -84,6 +85,32 @@ static enum em_err prefiltered(struct em_render *r, enum em_brdf brdf, int face,
 	return e;
 }
 
+/* The DFG entries at roughness a, each computed once a process: a
+ * sheet's maps all ask for the same two (18 ms of 380 ms a map). */
+static void dfg_table(double a, double dfg[EM_RENDER_DFG_N][2])
+{
+	enum { CACHED = 4 };
+	static struct {
+		double a, dfg[EM_RENDER_DFG_N][2];
+	} cache[CACHED];
+	static int ncached;
+	bool hit = false;
+	#pragma omp critical(em_render_dfg)
+	for (int k = 0; k < ncached && !hit; k++)
+		if ((hit = cache[k].a == a))
+			memcpy(dfg, cache[k].dfg, sizeof cache[k].dfg);
+	if (hit)
+		return;
+	#pragma omp parallel for schedule(static)
+	for (int i = 0; i < EM_RENDER_DFG_N; i++)
+		em_dfg((i + 0.5) / EM_RENDER_DFG_N, a, false, EM_DFG_SAMPLES, dfg[i]);
+	#pragma omp critical(em_render_dfg)
+	if (ncached < CACHED) {
+		cache[ncached].a = a;
+		memcpy(cache[ncached++].dfg, dfg, sizeof cache[0].dfg);
+	}
+}
+
 enum em_err em_render_shade_init(struct em_render *r)
 {
 	const struct em_mat *m = &r->o.mat;
@@ -95,9 +122,7 @@ enum em_err em_render_shade_init(struct em_render *r)
 	}
 	if (m->kind != EM_MAT_GGX)
 		return EM_OK;
-	for (int i = 0; i < EM_RENDER_DFG_N; i++)
-		em_dfg((i + 0.5) / EM_RENDER_DFG_N, m->roughness, false, EM_DFG_SAMPLES,
-		       r->dfg[i]);
+	dfg_table(m->roughness, r->dfg);
 	if (m->roughness == 0.0)
 		return EM_OK; /* a polished ball: the map itself, as the mirror */
 	int face = r->o.face > 0 ? r->o.face : em_render_ggx_face(m->roughness, in_face);
