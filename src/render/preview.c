@@ -46,6 +46,7 @@ enum em_err em_render_preview(const struct em_sampler *map,
 	struct em_image_source ictx;
 	struct em_source src;
 	int face = o->view.height / 2 > 8 ? o->view.height / 2 : 8;
+	struct em_render_base base = { 0, NULL };
 	enum em_err e = EM_OK;
 	if (face < em_layout_face_size(em_sampler_geom(map))) {
 		em_source_image(&src, &ictx, map, EM_FILTER_AREA);
@@ -58,11 +59,12 @@ enum em_err em_render_preview(const struct em_sampler *map,
 		memcpy(ok.mat.color, o->mat.color, sizeof ok.mat.color);
 		ok.light = EM_LIGHT_MAP;
 		ok.face = ok.mat.kind == EM_MAT_LAMBERT ? PREVIEW_LAMBERT_FACE : 0;
-		e = em_render_create(&r, &ok, cube ? cube : map, NULL, NULL);
+		e = em_render_create_shared(&r, &ok, cube ? cube : map, &base);
 		if (e == EM_OK)
 			e = em_render_image(r, &tiles[k]);
 		em_render_free(r);
 	}
+	em_prefilter_base_free(base.b);
 	em_sampler_free(cube);
 	if (e == EM_OK)
 		e = cross(map, o, &tiles[EM_PREVIEW_TILES - 1]);

@@ -117,9 +117,9 @@ static enum em_err build_mesh(struct em_render *r, const struct em_mesh *m)
 	return e;
 }
 
-enum em_err em_render_create(struct em_render **out, const struct em_render_opts *o,
-			     const struct em_sampler *map, const struct em_mesh *mesh,
-			     const struct em_bake *scene)
+static enum em_err create(struct em_render **out, const struct em_render_opts *o,
+			  const struct em_sampler *map, const struct em_mesh *mesh,
+			  const struct em_bake *scene, struct em_render_base *shared)
 {
 	*out = NULL;
 	if ((o->light == EM_LIGHT_SCENE) ? !scene : !map)
@@ -134,6 +134,7 @@ enum em_err em_render_create(struct em_render **out, const struct em_render_opts
 	r->nslots = omp_get_max_threads();
 	r->slots = calloc((size_t)r->nslots, sizeof *r->slots);
 	r->map = map;
+	r->shared = shared;
 	r->scene = scene;
 	enum em_err e = !r->slots ? EM_ERR_NOMEM : mesh ? build_mesh(r, mesh) : EM_OK;
 	if (e == EM_OK && o->light == EM_LIGHT_MAP)
@@ -144,6 +145,20 @@ enum em_err em_render_create(struct em_render **out, const struct em_render_opts
 	}
 	*out = r;
 	return EM_OK;
+}
+
+enum em_err em_render_create(struct em_render **out, const struct em_render_opts *o,
+			     const struct em_sampler *map, const struct em_mesh *mesh,
+			     const struct em_bake *scene)
+{
+	return create(out, o, map, mesh, scene, NULL);
+}
+
+enum em_err em_render_create_shared(struct em_render **out, const struct em_render_opts *o,
+				    const struct em_sampler *map,
+				    struct em_render_base *shared)
+{
+	return create(out, o, map, NULL, NULL, shared);
 }
 
 void em_render_free(struct em_render *r)

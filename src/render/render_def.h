@@ -4,6 +4,7 @@
 #ifndef ENVMAP_RENDER_DEF_H
 #define ENVMAP_RENDER_DEF_H
 
+#include "envmap/prefilter.h"
 #include "envmap/resample.h"
 #include "envmap/render.h"
 #include "envmap/scene.h"
@@ -22,10 +23,26 @@ struct em_render {
 	struct em_sampler *level;       /* GGX: the prefiltered level; Lambert:
 					 * E / pi; NULL: the map itself */
 	double dfg[EM_RENDER_DFG_N][2]; /* GGX: scale and bias at n.v = (i + 1/2) / N */
+	struct em_render_base *shared;  /* not owned; NULL: no sharing */
 	struct em_render_row *slots;    /* an OpenMP thread's row buffers, by its
 					 * number; allocated by its first band */
 	int nslots;
 };
+
+/* A prefilter base of a map kept for its other renders (a preview's ggx
+ * 0.25 and lambert balls read the same face-128 base): the first render
+ * that needs one of the map itself stores it; the holder frees b
+ * (em_prefilter_base_free). */
+struct em_render_base {
+	int face;
+	struct em_prefilter_base *b;
+};
+
+/* em_render_create over map as a distant light, o.light EM_LIGHT_MAP, the
+ * unit ball, sharing a prefilter base through *shared (not NULL). */
+enum em_err em_render_create_shared(struct em_render **out, const struct em_render_opts *o,
+				    const struct em_sampler *map,
+				    struct em_render_base *shared);
 
 /* src resampled (area filter) into a cube of face `face` (the faces
  * layout), as a sampler, with its pyramid when mips. */

@@ -66,9 +66,17 @@ static enum em_err prefiltered(struct em_render *r, enum em_brdf brdf, int face,
 	struct em_sampler *small = NULL;
 	em_source_image(&src, &ictx, r->map, EM_FILTER_AREA);
 	bool finer = base_face < em_layout_face_size(em_sampler_geom(r->map));
+	/* a base of the map itself is the same for every render of it */
+	struct em_render_base *sh = finer ? NULL : r->shared;
 	enum em_err e = finer ? em_render_cube(&src, base_face, true, &small) : EM_OK;
-	if (e == EM_OK)
+	if (sh && sh->b && sh->face == base_face)
+		b = sh->b;
+	else if (e == EM_OK)
 		e = em_prefilter_base_create(&b, small ? small : r->map, base_face);
+	if (e == EM_OK && sh && !sh->b) {
+		sh->face = base_face;
+		sh->b = b;
+	}
 	em_sampler_free(small);
 	em_prefilter_opts_init(&po);
 	po.brdf = brdf;
@@ -81,7 +89,8 @@ static enum em_err prefiltered(struct em_render *r, enum em_brdf brdf, int face,
 		e = em_render_cube(&src, face, false, &r->level);
 	}
 	em_prefilter_free(pf);
-	em_prefilter_base_free(b);
+	if (!sh || sh->b != b)
+		em_prefilter_base_free(b);
 	return e;
 }
 
