@@ -20,7 +20,7 @@ struct surf {
 
 /* A row's buffers (a thread's, kept across calls in its slot). */
 struct em_render_row {
-	struct em_vec3 *org, *dir; /* K per pixel */
+	struct em_vec3 *org, *dir; /* the row's rays, its neighbours' */
 	struct surf *s;
 	struct em_ray *rays;       /* meshes only */
 	struct em_hit *hits;
@@ -326,36 +326,44 @@ static bool needs_footprint(const struct em_render *r)
 
 /* Row y into px (b: the thread's buffers): each pixel's ray and, for a
  * footprint, its neighbours' right and down (at the silhouette, where
- * one misses, left or up instead). */
+ * one misses, left or up instead). The right neighbour is the next
+ * pixel's own ray and the one down the next row's: traced once, 2 w + 1
+ * rays where 3 w were (the same coordinates, exact in doubles). */
 static void render_row(const struct em_render *r, int y, struct em_render_row *bp, float *px)
 {
 	const struct em_view *v = &r->o.view;
-	int w = v->width, K = needs_footprint(r) ? 3 : 1;
+	int w = v->width;
+	bool nb = needs_footprint(r);
 	struct em_render_row b = *bp;
-	for (int x = 0; x < w; x++)
-		for (int k = 0; k < K; k++)
-			em_view_ray(v, x + 0.5 + (k == 1), y + 0.5 + (k == 2), &b.org[K * x + k],
-				    &b.dir[K * x + k]);
-	trace(r, K * w, b.org, b.dir, b.s, b.rays, b.hits);
-	/* where a neighbour misses (the silhouette), the one on the other
-	 * side, traced after the rest into the spare slots from K w on */
-	int m = K * w;
-	for (int i = 0; K > 1 && i < K * w; i++) {
-		int x = i / K, k = i % K;
-		b.alt[i] = i;
-		if (k && b.s[K * x].hit && !b.s[i].hit) {
-			em_view_ray(v, x + 0.5 - (k == 1), y + 0.5 - (k == 2), &b.org[m], &b.dir[m]);
-			b.alt[i] = m++;
-		}
+	/* slots 0 .. w - 1: the row's own rays; with neighbours, w: right
+	 * of the last pixel, w + 1 + x: below pixel x */
+	int n = nb ? 2 * w + 1 : w;
+	for (int i = 0; i < n; i++) {
+		int x = i <= w ? i : i - w - 1;
+		em_view_ray(v, x + 0.5, y + 0.5 + (i > w), &b.org[i], &b.dir[i]);
 	}
-	if (m > K * w)
-		trace(r, m - K * w, b.org + K * w, b.dir + K * w, b.s + K * w,
-		      b.rays ? b.rays + K * w : NULL, b.hits ? b.hits + K * w : NULL);
+	trace(r, n, b.org, b.dir, b.s, b.rays, b.hits);
+	/* where a neighbour misses (the silhouette), the one on the other
+	 * side, traced after the rest into the spare slots from n on */
+	int m = n;
+	for (int x = 0; nb && x < w; x++)
+		for (int k = 1; k <= 2; k++) {
+			int i = k == 1 ? x + 1 : w + 1 + x;
+			b.alt[2 * x + k - 1] = i;
+			if (b.s[x].hit && !b.s[i].hit) {
+				em_view_ray(v, x + 0.5 - (k == 1), y + 0.5 - (k == 2), &b.org[m],
+					    &b.dir[m]);
+				b.alt[2 * x + k - 1] = m++;
+			}
+		}
+	if (m > n)
+		trace(r, m - n, b.org + n, b.dir + n, b.s + n, b.rays ? b.rays + n : NULL,
+		      b.hits ? b.hits + n : NULL);
 	/* a pixel's solid angle on the axis (ortho's backdrop too: half
 	 * height 1, the 90-degree pinhole) */
 	double pix = (2.0 * v->half_h / v->height) * (2.0 * v->half_h / v->height);
 	for (int x = 0; x < w; x++) {
-		const struct surf *c = &b.s[K * x];
+		const struct surf *c = &b.s[x];
 		uint64_t key = r->o.seed * 0x9e3779b97f4a7c15u ^ ((uint64_t)y * (uint64_t)w + (uint64_t)x);
 		double *rgba = b.rgba + 4 * x;
 		rgba[0] = rgba[1] = rgba[2] = 0.0;
@@ -363,13 +371,13 @@ static void render_row(const struct em_render *r, int y, struct em_render_row *b
 		b.tap[x].s = NULL;
 		if (c->hit) {
 			double fp = 0.0;
-			if (K > 1)
-				fp = footprint(c, &b.s[b.alt[K * x + 1]], &b.s[b.alt[K * x + 2]]);
+			if (nb)
+				fp = footprint(c, &b.s[b.alt[2 * x]], &b.s[b.alt[2 * x + 1]]);
 			shade(r, c, fp, key, &b.tap[x], rgba);
 		} else {
-			struct em_vec3 d = b.dir[K * x];
+			struct em_vec3 d = b.dir[x];
 			if (v->ortho) { /* the 90-degree pinhole's direction */
-				d = em_vec3_add(em_vec3_sub(b.org[K * x], v->eye), v->fwd);
+				d = em_vec3_add(em_vec3_sub(b.org[x], v->eye), v->fwd);
 				em_vec3_normalize(&d);
 			}
 			double cf = fabs(em_vec3_dot(d, v->fwd));
@@ -394,7 +402,8 @@ enum em_err em_render_rows(struct em_render *r, int y0, int n, float *buf)
 		 * blocks that large) to zero every band */
 		int t = omp_get_thread_num();
 		struct em_render_row own = { 0 }, *b = t < r->nslots ? &r->slots[t] : &own;
-		/* 3 rays a pixel and room for 2 more (the silhouette's) */
+		/* 2 w + 1 rays and room for 2 more a pixel (the
+		 * silhouette's): 5 a pixel hold them */
 		bool ok = b->s || row_alloc(b, v->width, needs_footprint(r) ? 5 : 1, r->bvh != NULL);
 		if (!ok) {
 			#pragma omp atomic write
