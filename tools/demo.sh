@@ -2,7 +2,8 @@
 # demo.sh: the whole mission in one command (what `make demo` runs):
 # bake the lecture's room into an hcross EXR and a sphere-map PNG with
 # Embree, convert the cross to a sphere map, and look up the lecture's
-# reflection vectors in all of them.
+# reflection vectors in all of them; then show the cross as the lecture
+# does, on a mirror ball and a sheet of glossy and diffuse balls.
 # usage: sh tools/demo.sh ./envmap [OUTDIR]
 set -e
 
@@ -46,5 +47,11 @@ echo
 echo "5. Compared in direction space, the converted sphere map is the cross, up to"
 echo "   the sphere map's coarse rim (it squeezes the back hemisphere there):"
 run diff "$OUT/room-cross.exr" "$OUT/room-sphere-from-cross.exr" --tolerance 25dB
+echo
+echo "6. Reflections without ray tracing again: the cross on a chrome ball (seen"
+echo "   orthographically from +Z it is the sphere map), and a sheet of mirror,"
+echo "   glossy and diffuse balls beside the cross:"
+run render "$OUT/room-cross.exr" -o "$OUT/room-ball.png" --size 256x256 --tonemap aces --stats
+run render "$OUT/room-cross.exr" -o "$OUT/room-sheet.png" --sheet --tonemap aces
 echo
 echo "Outputs are in $OUT/ (open them in any EXR/PNG viewer). 'man envmap' for more."
