@@ -203,6 +203,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 {
 	/* the seed changes every scrambling (qmc.c hashes the key) */
 	key ^= b->o.seed * 0x9e3779b97f4a7c15u;
+	struct em_qmc_point pt = em_qmc_prepare(key, index);
 	uint32_t d = dim0 + (dim0 & 1); /* pairs start at even dimensions */
 	double beta[3] = { 1, 1, 1 }, pdf_bsdf = 0;
 	bool specular = true;
@@ -237,7 +238,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 		em_vec3_to_float(em_vec3_add(s.p, em_vec3_scale(s.ng, b->eps)), of);
 		struct em_vec3 o = em_vec3_from_float(of), nd;
 		double uq[2]; /* the light pick, the roulette */
-		em_qmc_2d(key, index, d + DIM_PICK_ROULETTE, uq);
+		em_qmc_pair(&pt, d + DIM_PICK_ROULETTE, uq);
 		if (s.mirror) {
 			nd = em_vec3_sub(dir, em_vec3_scale(s.n, 2 * em_vec3_dot(s.n, dir)));
 			for (int k = 0; k < 3; k++)
@@ -247,8 +248,8 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			if (max3(s.kd) <= 0)
 				return;
 			double ul[2], ub[2];
-			em_qmc_2d(key, index, d + DIM_LIGHT, ul);
-			em_qmc_2d(key, index, d + DIM_BSDF, ub);
+			em_qmc_pair(&pt, d + DIM_LIGHT, ul);
+			em_qmc_pair(&pt, d + DIM_BSDF, ub);
 			if (b->nlights)
 				direct(b, &s, o, uq[0], ul, beta, L, rays);
 			nd = em_warp_cosine(s.n, ub);
