@@ -11,6 +11,7 @@
 
 #include "envmap/err.h"
 #include "envmap/obj.h"
+#include "envmap/vec.h"
 
 struct em_scene;
 
@@ -46,5 +47,12 @@ void em_scene_intersect(const struct em_scene *s, int n,
 /* True when anything lies on the ray between tnear and tfar (shadow
  * rays). */
 bool em_scene_occluded(const struct em_scene *s, const struct em_ray *ray);
+/* The closest hit of one incoherent ray from org along dir (tnear 0,
+ * tfar infinite), as em_scene_intersect traces the float of each
+ * coordinate: the same hit, without the caller's struct em_ray in memory
+ * between (Embree's wide loads of just-stored floats stalled: 3% of a
+ * bake's time). */
+void em_scene_intersect1(const struct em_scene *s, struct em_vec3 org, struct em_vec3 dir,
+			 struct em_hit *h);
 
 #endif

@@ -176,36 +176,49 @@ static void trace16(const struct em_scene *s, struct RTCIntersectContext *ctx,
 	}
 }
 
-static void trace1(const struct em_scene *s, struct RTCIntersectContext *ctx,
-		   const struct em_ray *r, struct em_hit *h)
+/* Embree's single ray; from scalars, so that a caller's doubles reach
+ * it without a float copy in memory between (em_scene_intersect1). */
+static void ray_set(struct RTCRay *ray, float ox, float oy, float oz, float dx, float dy,
+		    float dz, float tnear, float tfar)
 {
-	struct RTCRayHit rh;
-	rh.ray.org_x = r->org[0];
-	rh.ray.org_y = r->org[1];
-	rh.ray.org_z = r->org[2];
-	rh.ray.dir_x = r->dir[0];
-	rh.ray.dir_y = r->dir[1];
-	rh.ray.dir_z = r->dir[2];
-	rh.ray.tnear = r->tnear;
-	rh.ray.tfar = r->tfar;
-	rh.ray.time = 0.0f;
-	rh.ray.mask = UINT32_MAX;
-	rh.ray.id = 0;
-	rh.ray.flags = 0;
-	rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-	rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-	rtcIntersect1(s->scene, ctx, &rh);
-	if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+	ray->org_x = ox;
+	ray->org_y = oy;
+	ray->org_z = oz;
+	ray->dir_x = dx;
+	ray->dir_y = dy;
+	ray->dir_z = dz;
+	ray->tnear = tnear;
+	ray->tfar = tfar;
+	ray->time = 0.0f;
+	ray->mask = UINT32_MAX;
+	ray->id = 0;
+	ray->flags = 0;
+}
+
+static void trace1(const struct em_scene *s, struct RTCIntersectContext *ctx,
+		   struct RTCRayHit *rh, struct em_hit *h)
+{
+	rh->hit.geomID = RTC_INVALID_GEOMETRY_ID;
+	rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+	rtcIntersect1(s->scene, ctx, rh);
+	if (rh->hit.geomID == RTC_INVALID_GEOMETRY_ID) {
 		miss(h);
 		return;
 	}
-	h->t = rh.ray.tfar;
-	h->tri = rh.hit.primID;
-	h->u = rh.hit.u;
-	h->v = rh.hit.v;
-	h->ng[0] = rh.hit.Ng_x;
-	h->ng[1] = rh.hit.Ng_y;
-	h->ng[2] = rh.hit.Ng_z;
+	h->t = rh->ray.tfar;
+	h->tri = rh->hit.primID;
+	h->u = rh->hit.u;
+	h->v = rh->hit.v;
+	h->ng[0] = rh->hit.Ng_x;
+	h->ng[1] = rh->hit.Ng_y;
+	h->ng[2] = rh->hit.Ng_z;
+}
+
+static void context_incoherent(struct RTCIntersectContext *ctx)
+{
+	ftz_daz();
+	rtcInitIntersectContext(ctx);
+	ctx->flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
 }
 
 void em_scene_intersect(const struct em_scene *s, int n,
@@ -213,17 +226,33 @@ void em_scene_intersect(const struct em_scene *s, int n,
 			bool coherent)
 {
 	struct RTCIntersectContext ctx;
-	ftz_daz();
-	rtcInitIntersectContext(&ctx);
 	if (coherent) {
+		ftz_daz();
+		rtcInitIntersectContext(&ctx);
 		ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
 		for (int i = 0; i < n; i += 16)
 			trace16(s, &ctx, n - i < 16 ? n - i : 16, rays + i, hits + i);
 		return;
 	}
-	ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-	for (int i = 0; i < n; i++)
-		trace1(s, &ctx, &rays[i], &hits[i]);
+	context_incoherent(&ctx);
+	for (int i = 0; i < n; i++) {
+		const struct em_ray *r = &rays[i];
+		struct RTCRayHit rh;
+		ray_set(&rh.ray, r->org[0], r->org[1], r->org[2], r->dir[0], r->dir[1],
+			r->dir[2], r->tnear, r->tfar);
+		trace1(s, &ctx, &rh, &hits[i]);
+	}
+}
+
+void em_scene_intersect1(const struct em_scene *s, struct em_vec3 org, struct em_vec3 dir,
+			 struct em_hit *h)
+{
+	struct RTCIntersectContext ctx;
+	struct RTCRayHit rh;
+	context_incoherent(&ctx);
+	ray_set(&rh.ray, (float)org.x, (float)org.y, (float)org.z, (float)dir.x, (float)dir.y,
+		(float)dir.z, 0.0f, INFINITY);
+	trace1(s, &ctx, &rh, h);
 }
 
 bool em_scene_occluded(const struct em_scene *s, const struct em_ray *r)
@@ -232,18 +261,8 @@ bool em_scene_occluded(const struct em_scene *s, const struct em_ray *r)
 	struct RTCRay ray;
 	ftz_daz();
 	rtcInitIntersectContext(&ctx);
-	ray.org_x = r->org[0];
-	ray.org_y = r->org[1];
-	ray.org_z = r->org[2];
-	ray.dir_x = r->dir[0];
-	ray.dir_y = r->dir[1];
-	ray.dir_z = r->dir[2];
-	ray.tnear = r->tnear;
-	ray.tfar = r->tfar;
-	ray.time = 0.0f;
-	ray.mask = UINT32_MAX;
-	ray.id = 0;
-	ray.flags = 0;
+	ray_set(&ray, r->org[0], r->org[1], r->org[2], r->dir[0], r->dir[1], r->dir[2],
+		r->tnear, r->tfar);
 	rtcOccluded1(s->scene, &ctx, &ray);
 	return ray.tfar < 0.0f; /* Embree sets tfar to -inf on a hit */
 }

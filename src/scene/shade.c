@@ -275,15 +275,10 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			for (int k = 0; k < 3; k++)
 				beta[k] /= q;
 		}
-		struct em_ray next;
-		em_vec3_to_float(o, next.org);
-		em_vec3_to_float(nd, next.dir);
-		next.tnear = 0.0f;
-		next.tfar = INFINITY;
 		org = o;
 		dir = nd;
 		(*rays)++;
-		em_scene_intersect(b->scene, 1, &next, &h, false);
+		em_scene_intersect1(b->scene, o, nd, &h);
 	}
 }
 
