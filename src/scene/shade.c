@@ -81,8 +81,9 @@ static void material_at(const struct em_bake *b, uint32_t t, double u, double v,
 	const struct em_mesh *m = b->m;
 	const struct em_material *mat = em_mesh_tri_material(m, t);
 	int32_t mi = m->tri_mat[t];
-	double uv[2], c[3];
-	bool have_uv = m->tri_uv != NULL;
+	double uv[2] = { 0, 0 }, c[3];
+	/* the coordinates only for a texture to look up */
+	bool have_uv = m->tri_uv != NULL && mi >= 0 && (b->kd_tex[mi] || b->ke_tex[mi]);
 	if (have_uv)
 		tri_uv(m, t, u, v, uv);
 	for (int k = 0; k < 3; k++) {
