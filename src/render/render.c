@@ -285,8 +285,10 @@ static void shade(const struct em_render *r, const struct surf *s, double fp, ui
 	if (r->o.light == EM_LIGHT_MAP)
 		em_render_shade_map(r, p, s->n, s->wo, s->refl, fp, tap);
 	else if (r->o.light == EM_LIGHT_REFERENCE)
+		/* a mirror's one ray reads a map, which draws no samples:
+		 * more than one lookup would be the same value again */
 		em_truth_shade(&r->o.mat, em_render_map_radiance, r, p, s->n, s->wo, key, 0,
-			       (uint32_t)r->o.spp, 0, rgb);
+			       r->o.mat.kind == EM_MAT_MIRROR ? 1 : (uint32_t)r->o.spp, 0, rgb);
 	else
 		em_truth_shade(&r->o.mat, scene_radiance, r->scene, p, s->n, s->wo, key, 0,
 			       (uint32_t)r->o.spp, 0, rgb);
