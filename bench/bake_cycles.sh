@@ -34,7 +34,6 @@ lit_ref
 echo "bake_cycles: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-best() { awk -v a="$1" -v b="$2" 'BEGIN { print (a < b ? a : b) }'; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
 
 ours=1e9 op=1e9 wall=1e9

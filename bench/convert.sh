@@ -20,11 +20,7 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 cd "$dir"
 
-now() { date +%s.%N; }
-# best TIMES...: the smallest
-best() { printf '%s\n' "$@" | sort -g | head -1; }
-# wall CMD...: seconds for one run
-wall() { t0=$(now); "$@" >/dev/null 2>&1; t1=$(now); awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }'; }
+. "$top/bench/timing.sh"
 
 "$bin" convert "$src" -o in.exr --to latlong --size 2048 --filter bilinear \
 	--compression zip --quiet

@@ -28,10 +28,7 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 cd "$dir"
 
-now() { date +%s.%N; }
-best() { printf '%s\n' "$@" | sort -g | head -1; }
-wall() { t0=$(now); "$@" >/dev/null 2>&1; t1=$(now); awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }'; }
-best3() { a=$(wall "$@"); b=$(wall "$@"); c=$(wall "$@"); best "$a" "$b" "$c"; }
+. "$top/bench/timing.sh"
 
 "$bin" convert "$top/tests/data/city.exr" -o in.exr --to latlong --size 1024 \
 	--filter bilinear --float --quiet

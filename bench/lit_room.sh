@@ -16,7 +16,7 @@ case $qtool in /*) ;; *) qtool=$(pwd)/$qtool ;; esac
 cycles_py=${CYCLES_RENDER:-$top/../shared/tools/cycles_render.py}
 [ -x "$qtool" ] || make -s -C "$top" "${qtool#"$top"/}" >/dev/null
 
-now() { date +%s.%N; }
+. "$top/bench/timing.sh"
 elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.3f", b - a }'; }
 
 # cycles OUT SPP [cycles_render.py args...]: render $scene from $probe
