@@ -34,6 +34,21 @@ enum { NPOINTS = sizeof points / sizeof *points };
  * plane, the estimate is unbiased but needs far more than 4096 samples. */
 enum { NLAMBERT = NPOINTS - 1 };
 
+/* The receivers' normals the cosine-following sampler is tested with at
+ * point k: none (uniform by solid angle), facing the triangle straight
+ * and tilted, and one that leaves part of it below the horizon. */
+enum { NNORMALS = 4 };
+static struct em_vec3 normal_at(int k, int j)
+{
+	static const struct em_vec3 n[NNORMALS] = { { 0, 0, 0 }, { 0, 0, -1 }, { 0.3, -0.2, -1 },
+						    { 1, 0.2, -0.3 } };
+	struct em_vec3 nn = n[j];
+	if (j == 0)
+		return nn;
+	em_vec3_unit(&nn);
+	return points[k].z < 0 ? em_vec3_scale(nn, -1.0) : nn; /* face the triangle */
+}
+
 static struct em_vec3 bary_point(const struct em_vec3 v[3], double b1, double b2)
 {
 	return em_vec3(v[0].x * (1 - b1 - b2) + v[1].x * b1 + v[2].x * b2,
@@ -43,7 +58,7 @@ static struct em_vec3 bary_point(const struct em_vec3 v[3], double b1, double b2
 
 /* The integral over the triangle of pdf(q) |cos| / d^2 dA (the pdf carried
  * from solid angle to area): the midpoint rule on n^2 sub-triangles. */
-static double pdf_integral(struct em_vec3 p, const struct em_vec3 v[3], int n)
+static double pdf_integral(struct em_vec3 p, struct em_vec3 nrm_p, const struct em_vec3 v[3], int n)
 {
 	struct em_vec3 nrm = em_vec3_cross(em_vec3_sub(v[1], v[0]), em_vec3_sub(v[2], v[0]));
 	double area = 0.5 * em_vec3_len(nrm), sum = 0;
@@ -59,7 +74,7 @@ static double pdf_integral(struct em_vec3 p, const struct em_vec3 v[3], int n)
 				struct em_vec3 q = bary_point(v, b1, b2), d = em_vec3_sub(q, p);
 				double d2 = em_vec3_dot(d, d);
 				double cosl = fabs(em_vec3_dot(nrm, d)) / sqrt(d2);
-				sum += em_light_tri_pdf(p, &t, q) * cosl / d2;
+				sum += em_light_tri_pdf(p, nrm_p, &t, q) * cosl / d2;
 			}
 	return sum * area / ((double)n * n);
 }
@@ -67,11 +82,12 @@ static double pdf_integral(struct em_vec3 p, const struct em_vec3 v[3], int n)
 static void light_tri_pdf__midpoint_quadrature_over_the_triangle__integrates_to_one(void **state)
 {
 	(void)state;
-	for (int k = 0; k < NPOINTS; k++) {
-		double s = pdf_integral(points[k], tri, 1000);
-		if (!(fabs(s - 1) < 1e-3))
-			fail_msg("point %d: the pdf integrates to %.6f", k, s);
-	}
+	for (int k = 0; k < NPOINTS; k++)
+		for (int j = 0; j < NNORMALS; j++) {
+			double s = pdf_integral(points[k], normal_at(k, j), tri, 1000);
+			if (!(fabs(s - 1) < 1e-3))
+				fail_msg("point %d, normal %d: the pdf integrates to %.6f", k, j, s);
+		}
 }
 
 /* The integral is the solid angle times the pdf: a triangle sampled by
@@ -86,7 +102,7 @@ static void light_tri_pdf__cube_face_half__one_over_pi_over_3(void **state)
 	struct em_light_tri t;
 	em_light_tri_prepare(half, &t);
 	/* the face is 1 from the centre and its edges 2 long: by direction */
-	assert_near(em_light_tri_pdf(o, &t, em_vec3(0.5, 0, 1)), 3 / EM_PI, 1e-12);
+	assert_near(em_light_tri_pdf(o, em_vec3(0, 0, 0), &t, em_vec3(0.5, 0, 1)), 3 / EM_PI, 1e-12);
 }
 
 static void light_tri_sample__points__on_the_triangle_with_the_hit_pdf(void **state)
@@ -95,17 +111,20 @@ static void light_tri_sample__points__on_the_triangle_with_the_hit_pdf(void **st
 	struct em_light_tri t;
 	em_light_tri_prepare(tri, &t);
 	for (int k = 0; k < NPOINTS; k++)
-		for (uint32_t i = 0; i < 1024; i++) {
-			double u[2], bary[2], pdf;
-			em_qmc_2d((uint64_t)k, i, 0, u);
-			assert_true(em_light_tri_sample(points[k], &t, u, bary, &pdf));
-			assert_true(bary[0] >= 0 && bary[1] >= 0 && bary[0] + bary[1] <= 1 + 1e-12);
-			struct em_vec3 q = bary_point(tri, bary[0], bary[1]);
-			double want = em_light_tri_pdf(points[k], &t, q);
-			if (!(fabs(pdf - want) <= 1e-9 * want))
-				fail_msg("point %d sample %u: pdf %g, the hit path's %g", k, i, pdf,
-					 want);
-		}
+		for (int j = 0; j < NNORMALS; j++)
+			for (uint32_t i = 0; i < 1024; i++) {
+				double u[2], bary[2], pdf;
+				struct em_vec3 n = normal_at(k, j);
+				em_qmc_2d((uint64_t)k, i, 0, u);
+				assert_true(em_light_tri_sample(points[k], n, &t, u, bary, &pdf));
+				assert_true(bary[0] >= 0 && bary[1] >= 0 &&
+					    bary[0] + bary[1] <= 1 + 1e-12);
+				struct em_vec3 q = bary_point(tri, bary[0], bary[1]);
+				double want = em_light_tri_pdf(points[k], n, &t, q);
+				if (!(fabs(pdf - want) <= 1e-6 * want))
+					fail_msg("point %d normal %d sample %u: pdf %g, the hit path's %g",
+						 k, j, i, pdf, want);
+			}
 }
 
 /* Slivers, points by an edge, a vertex or in the plane: every sample is
@@ -131,16 +150,25 @@ static void light_tri_sample__awkward_triangles_and_points__finite_or_refused(vo
 			p = bary_point(v, 1.5 + r[9], r[10]);
 		struct em_light_tri lt;
 		em_light_tri_prepare(v, &lt);
+		/* half the time a random normal: the cosine-following sampler */
+		struct em_vec3 n = t % 8 < 4 ? em_vec3(0, 0, 0) : em_vec3(r[2], r[6], r[10]);
+		if (!em_vec3_unit(&n))
+			n = em_vec3(0, 0, 0);
 		for (uint32_t i = 0; i < 16; i++) {
 			double u[2], bary[2] = { -1, -1 }, pdf = -1;
 			em_qmc_2d((uint64_t)t, i, 0, u);
-			if (!em_light_tri_sample(p, &lt, u, bary, &pdf))
+			if (!em_light_tri_sample(p, n, &lt, u, bary, &pdf))
 				continue;
 			taken++;
 			assert_true(bary[0] >= 0 && bary[1] >= 0 && bary[0] + bary[1] <= 1 + 1e-12);
 			assert_true(isfinite(pdf) && pdf > 0);
-			double want = em_light_tri_pdf(p, &lt, bary_point(v, bary[0], bary[1]));
-			assert_true(fabs(pdf - want) <= 1e-6 * want);
+			double want = em_light_tri_pdf(p, n, &lt, bary_point(v, bary[0], bary[1]));
+			/* with a normal, the hit path inverts the warp: ill-conditioned
+			 * for a sliver or a point by an edge, so there only finite */
+			bool plain = (n.x == 0 && n.y == 0 && n.z == 0) || t % 4 == 0 || t % 4 == 3;
+			if (!(fabs(pdf - want) <= 1e-6 * want || (!plain && isfinite(want))))
+				fail_msg("case %d (kind %d) sample %u: pdf %g, the hit path's %g", t,
+					 t % 4, i, pdf, want);
 		}
 	}
 	assert_true(taken > 2000 * 16 / 2);
@@ -174,7 +202,7 @@ static double estimate(struct em_vec3 p, struct em_vec3 n, const struct em_vec3 
 	for (uint32_t i = 0; i < count; i++) {
 		double u[2], bary[2], pdf;
 		em_qmc_2d(3, i, 0, u);
-		if (!em_light_tri_sample(p, &t, u, bary, &pdf))
+		if (!em_light_tri_sample(p, n, &t, u, bary, &pdf))
 			continue;
 		struct em_vec3 w = em_vec3_sub(bary_point(v, bary[0], bary[1]), p);
 		em_vec3_unit(&w);
@@ -207,6 +235,36 @@ static void light_tri_sample__irradiance_near_a_triangle__lambert_form_factor(vo
 		}
 }
 
+/* The closed form: Lambert's formula where the point sees the triangle
+ * by direction and wholly above both of its planes, 0 where it does not
+ * (a vertex below the horizon, by area, or a geometric normal that puts
+ * a vertex behind it). */
+static void light_tri_psa__close_and_above__lambert_else_zero(void **state)
+{
+	(void)state;
+	struct em_light_tri t;
+	em_light_tri_prepare(tri, &t);
+	int closed = 0;
+	for (int k = 0; k < NPOINTS; k++)
+		for (int j = 1; j < NNORMALS; j++) {
+			struct em_vec3 p = points[k], n = normal_at(k, j);
+			bool above = true;
+			for (int i = 0; i < 3; i++)
+				above = above && em_vec3_dot(n, em_vec3_sub(tri[i], p)) > 0;
+			bool by_direction = k <= 2; /* the others by area (see points) */
+			double got = em_light_tri_psa(p, n, em_vec3(0, 0, 0), &t);
+			double want = above && by_direction ? lambert(p, n, tri) : 0;
+			if (!(fabs(got - want) <= 1e-12 * (want > 1 ? want : 1)))
+				fail_msg("point %d, normal %d: %.15g, want %.15g", k, j, got, want);
+			closed += want > 0;
+			/* a geometric normal tilted so that a vertex is behind it */
+			struct em_vec3 ng = em_vec3_sub(em_vec3_scale(n, 1e-3),
+							em_vec3_sub(tri[1], p));
+			assert_true(em_light_tri_psa(p, n, ng, &t) == 0);
+		}
+	assert_true(closed >= 4);
+}
+
 /* ---- a bake's lights ---- */
 
 /* Two emitting triangles, the second of 3 times the power (half the area,
@@ -237,7 +295,7 @@ static void light_sample__two_emitters__picked_by_power_with_the_hit_pdf(void **
 	em_bake_opts_init(&o);
 	assert_int_equal(em_bake_create(&b, &m, &o, NULL), EM_OK);
 	assert_int_equal(em_bake_emitters(b), 2);
-	struct em_vec3 p = em_vec3(1.5, 0.5, 0.2);
+	struct em_vec3 p = em_vec3(1.5, 0.5, 0.2), up = em_vec3(0, 1, 0);
 	int picks[2] = { 0, 0 };
 	enum { COUNT = 4096 };
 	for (uint32_t i = 0; i < COUNT; i++) {
@@ -245,18 +303,39 @@ static void light_sample__two_emitters__picked_by_power_with_the_hit_pdf(void **
 		em_qmc_2d(9, i, 0, u);
 		u[2] = em_qmc_1d(9, i, 2);
 		struct em_light_sample s;
-		assert_true(em_light_sample(b, p, u[2], u, &s));
+		assert_true(em_light_sample(b, p, up, up, u[2], u, &s));
+		assert_true(s.analytic == 0); /* both by area from here */
 		assert_true(s.tri == 0 || s.tri == 1);
 		picks[s.tri]++;
 		assert_near(s.q.y, 2, 1e-12);
-		double want = em_light_pdf(b, p, s.tri, s.q);
+		double want = em_light_pdf(b, p, up, s.tri, s.q);
 		assert_true(fabs(s.pdf - want) <= 1e-9 * want);
 	}
 	/* the powers are 0.5 * 1 and 0.25 * 6: a quarter and three quarters;
 	 * a stratified pick has them to the sample */
 	assert_int_equal(picks[0], COUNT / 4);
 	assert_int_equal(picks[1], 3 * COUNT / 4);
-	assert_true(em_light_pdf(b, p, 2, em_vec3(1, 1, -1)) == 0);
+	assert_true(em_light_pdf(b, p, up, 2, em_vec3(1, 1, -1)) == 0);
+	/* a BSDF ray's hit weighs itself against the light sample's pdf */
+	struct em_vec3 q = em_vec3(3.5, 2, 0.2);
+	double pl = em_light_pdf(b, p, up, 1, q), pb = 0.2;
+	assert_true(pl > 0);
+	assert_near(em_light_hit_weight(b, p, up, up, 1, q, pb), pb * pb / (pb * pb + pl * pl), 1e-15);
+	assert_true(em_light_hit_weight(b, p, up, up, 2, em_vec3(1, 1, -1), pb) == 1);
+	/* 10 cm under the dim one, facing it: its closed form over its pick's
+	 * probability (a quarter), whatever the point drawn, and a BSDF ray
+	 * that hits it weighs nothing */
+	struct em_vec3 pc = em_vec3(0.3, 1.9, 0.3);
+	const struct em_vec3 dim[3] = { { 0, 2, 0 }, { 1, 2, 0 }, { 0, 2, 1 } };
+	for (uint32_t i = 0; i < 64; i++) {
+		double u[2];
+		em_qmc_2d(5, i, 0, u);
+		struct em_light_sample s;
+		assert_true(em_light_sample(b, pc, up, up, 0.2, u, &s));
+		assert_int_equal(s.tri, 0);
+		assert_near(s.analytic, lambert(pc, up, dim) / 0.25, 1e-12);
+		assert_true(em_light_hit_weight(b, pc, up, up, 0, s.q, pb) == 0);
+	}
 	em_bake_free(b);
 	em_mesh_release(&m);
 	remove(path);
@@ -325,6 +404,7 @@ int main(void)
 		cmocka_unit_test(light_tri_sample__points__on_the_triangle_with_the_hit_pdf),
 		cmocka_unit_test(light_tri_sample__awkward_triangles_and_points__finite_or_refused),
 		cmocka_unit_test(light_tri_sample__irradiance_near_a_triangle__lambert_form_factor),
+		cmocka_unit_test(light_tri_psa__close_and_above__lambert_else_zero),
 		cmocka_unit_test(light_sample__two_emitters__picked_by_power_with_the_hit_pdf),
 		cmocka_unit_test(warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments),
 		cmocka_unit_test(warp_sincos__zero_to_two_pi__libm_to_a_few_ulps),

@@ -243,6 +243,9 @@ static enum em_err find_lights(struct em_bake *b)
 			continue; /* degenerate or dark: cannot be hit or sampled */
 		acc += power;
 		l->tri = (uint32_t)t;
+		l->uniform = !b->ke_tex[mi];
+		for (int k = 0; k < 3; k++)
+			l->ke[k] = (double)m->mats[mi].ke[k];
 		b->light_cdf[b->nlights++] = acc;
 	}
 	free(e);

@@ -129,14 +129,119 @@ static double area_pdf(struct em_vec3 p, const struct em_light_tri *t, struct em
 	return nd > 0 ? 2 * d2 * sqrt(d2) / nd : 0;
 }
 
-bool em_light_tri_sample(struct em_vec3 p, const struct em_light_tri *v, const double u[2],
-			 double bary[2], double *pdf)
+/* ---- the cosine at p (pbrt-v4's warp product sampling) ---- */
+
+/* Next to an emitter the receiver's cosine varies most over the light:
+ * seen from a ceiling 2 cm above a lamp, the lamp fills the lower
+ * hemisphere from the nadir (cosine 1) to the horizon (0), and uniform
+ * directions would mostly land where it is small. So arvo()'s square is
+ * first warped by a bilinear density with the cosine at the corners it
+ * maps to: (0,0) and (1,0) to b, (0,1) to a, (1,1) to c (pbrt-v4,
+ * Triangle::Sample). The floor keeps every part of the triangle
+ * reachable; below the horizon it is the caller's to refuse. */
+static void cos_weights(const struct spherical *s, struct em_vec3 n, double w[4])
+{
+	double cb = em_vec3_dot(n, s->b), ca = em_vec3_dot(n, s->a), cc = em_vec3_dot(n, s->c);
+	w[0] = w[1] = cb > 0.01 ? cb : 0.01;
+	w[2] = ca > 0.01 ? ca : 0.01;
+	w[3] = cc > 0.01 ? cc : 0.01;
+}
+
+static double lerp(double t, double a, double b)
+{
+	return (1 - t) * a + t * b;
+}
+
+/* x in [0, 1) with density proportional to lerp(x, a, b), a, b > 0: the
+ * inverse of its cdf, in the form without cancellation. */
+static double sample_linear(double u, double a, double b)
+{
+	double x = u * (a + b) / (a + sqrt(lerp(u, a * a, b * b)));
+	return x < 0x1.fffffffffffffp-1 ? x : 0x1.fffffffffffffp-1;
+}
+
+static double bilinear_pdf(const double p[2], const double w[4])
+{
+	return 4 * ((1 - p[0]) * (1 - p[1]) * w[0] + p[0] * (1 - p[1]) * w[1] +
+		    (1 - p[0]) * p[1] * w[2] + p[0] * p[1] * w[3]) /
+	       (w[0] + w[1] + w[2] + w[3]);
+}
+
+/* u warped to the bilinear density w: its marginal in y, then x given y. */
+static void sample_bilinear(const double u[2], const double w[4], double p[2])
+{
+	p[1] = sample_linear(u[1], w[0] + w[1], w[2] + w[3]);
+	p[0] = sample_linear(u[0], lerp(p[1], w[0], w[2]), lerp(p[1], w[1], w[3]));
+}
+
+/* The point of arvo()'s square that gives unit direction w (pbrt-v4's
+ * InvertSphericalTriangleSample): c' where the arc b w meets a c, then
+ * the sub-triangle a b c' as a share of the whole, and w's place along
+ * the arc b c'. */
+static void arvo_invert(const struct spherical *s, struct em_vec3 w, double u[2])
+{
+	u[0] = u[1] = 0;
+	struct em_vec3 cp = em_vec3_cross(em_vec3_cross(s->b, w), em_vec3_cross(s->c, s->a));
+	if (!em_vec3_unit(&cp))
+		return; /* w is b: every u[0] gives it, at u[1] = 0 */
+	if (em_vec3_dot(cp, em_vec3_add(s->a, s->c)) < 0)
+		cp = em_vec3_scale(cp, -1.0);
+	/* the sub-triangle's area by Van Oosterom and Strackee's formula,
+	 * accurate when it is small too (pbrt's angle sum needs a cut-off) */
+	double cpb = em_vec3_dot(cp, s->b);
+	double triple = fabs(em_vec3_dot(s->a, em_vec3_cross(s->b, cp)));
+	double den = 1 + em_vec3_dot(s->a, s->b) + cpb + em_vec3_dot(cp, s->a);
+	u[0] = clamp(2 * atan2(triple, den) / s->area, 0, 1);
+	u[1] = 1 - cpb > 0 ? clamp((1 - em_vec3_dot(w, s->b)) / (1 - cpb), 0, 1) : 0;
+}
+
+static bool nonzero(struct em_vec3 n)
+{
+	return n.x != 0 || n.y != 0 || n.z != 0;
+}
+
+/* ---- the unshadowed part in closed form ---- */
+
+/* Whether p sees all of v's spherical triangle s above both planes, the
+ * shading normal's and the geometric normal's (ng zero: the first only):
+ * then the light's unshadowed irradiance has a closed form. */
+static bool above(const struct spherical *s, struct em_vec3 n, struct em_vec3 ng)
+{
+	return em_vec3_dot(n, s->a) > 0 && em_vec3_dot(n, s->b) > 0 && em_vec3_dot(n, s->c) > 0 &&
+	       em_vec3_dot(ng, s->a) >= 0 && em_vec3_dot(ng, s->b) >= 0 &&
+	       em_vec3_dot(ng, s->c) >= 0;
+}
+
+/* The integral of n . w over s, wholly above n's plane: Lambert's polygon
+ * formula, half the sum over the edges of the angle each subtends times
+ * n . the unit normal of its great circle. */
+static double projected_solid_angle(const struct spherical *s, struct em_vec3 n)
+{
+	const struct em_vec3 *v[3] = { &s->a, &s->b, &s->c };
+	double e = 0;
+	for (int i = 0; i < 3; i++) {
+		struct em_vec3 g = em_vec3_cross(*v[i], *v[(i + 1) % 3]);
+		double len = em_vec3_len(g);
+		if (len > 0)
+			e += atan2(len, em_vec3_dot(*v[i], *v[(i + 1) % 3])) * em_vec3_dot(n, g) / len;
+	}
+	return fabs(e) / 2;
+}
+
+bool em_light_tri_sample(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
+			 const double u[2], double bary[2], double *pdf)
 {
 	struct spherical s;
 	if (spherical(p, v, &s)) {
-		if (!barycentric(p, v, arvo(&s, u), bary))
+		double uw[2] = { u[0], u[1] }, pw = 1, w[4];
+		if (nonzero(n)) {
+			cos_weights(&s, n, w);
+			sample_bilinear(u, w, uw);
+			pw = bilinear_pdf(uw, w);
+		}
+		if (!barycentric(p, v, arvo(&s, uw), bary))
 			return false;
-		*pdf = 1 / s.area;
+		*pdf = pw / s.area;
 		return true;
 	}
 	double r = sqrt(u[0]);
@@ -150,10 +255,28 @@ bool em_light_tri_sample(struct em_vec3 p, const struct em_light_tri *v, const d
 	return true;
 }
 
-double em_light_tri_pdf(struct em_vec3 p, const struct em_light_tri *v, struct em_vec3 q)
+double em_light_tri_pdf(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
+			struct em_vec3 q)
 {
 	struct spherical s;
-	return spherical(p, v, &s) ? 1 / s.area : area_pdf(p, v, q);
+	if (!spherical(p, v, &s))
+		return area_pdf(p, v, q);
+	if (!nonzero(n))
+		return 1 / s.area;
+	double w[4], uw[2];
+	struct em_vec3 d = em_vec3_sub(q, p);
+	if (!em_vec3_unit(&d))
+		return 0;
+	cos_weights(&s, n, w);
+	arvo_invert(&s, d, uw);
+	return bilinear_pdf(uw, w) / s.area;
+}
+
+double em_light_tri_psa(struct em_vec3 p, struct em_vec3 n, struct em_vec3 ng,
+			const struct em_light_tri *v)
+{
+	struct spherical s;
+	return spherical(p, v, &s) && above(&s, n, ng) ? projected_solid_angle(&s, n) : 0;
 }
 
 /* ---- the bake's emitters ---- */
@@ -164,11 +287,39 @@ static double pick_probability(const struct em_bake *b, size_t i)
 	return (b->light_cdf[i] - (i ? b->light_cdf[i - 1] : 0)) / b->light_power;
 }
 
-bool em_light_sample(const struct em_bake *b, struct em_vec3 p, double u_pick,
-		     const double u[2], struct em_light_sample *s)
+/* The light of triangle tri (lights[] is in triangle order), or NULL. */
+static const struct em_light *find(const struct em_bake *b, uint32_t tri, size_t *index)
+{
+	size_t lo = 0, hi = b->nlights;
+	while (lo < hi) {
+		size_t mid = (lo + hi) / 2;
+		if (b->lights[mid].tri < tri)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	*index = lo;
+	return lo < b->nlights && b->lights[lo].tri == tri ? &b->lights[lo] : NULL;
+}
+
+bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n,
+		     struct em_vec3 ng, double u_pick, const double u[2], struct em_light_sample *s)
 {
 	if (!b->nlights)
 		return false;
+	/* the closed form of every light that has one here, summed: one
+	 * light's alone, over its pick's probability, would be as noisy as
+	 * the pick (two triangles of a quad seen very differently) */
+	double psa[EM_LIGHT_CLOSED_MAX];
+	bool closed = b->nlights <= EM_LIGHT_CLOSED_MAX, any = false;
+	s->closed_form[0] = s->closed_form[1] = s->closed_form[2] = 0;
+	for (size_t i = 0; closed && i < b->nlights; i++) {
+		const struct em_light *l = &b->lights[i];
+		psa[i] = l->uniform ? em_light_tri_psa(p, n, ng, &l->g) : 0;
+		for (int k = 0; k < 3; k++)
+			s->closed_form[k] += psa[i] * l->ke[k];
+		any = any || psa[i] > 0;
+	}
 	/* the first light whose cumulative power exceeds u_pick's share */
 	double x = u_pick * b->light_power;
 	size_t lo = 0, hi = b->nlights - 1;
@@ -182,25 +333,34 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, double u_pick,
 	double pdf;
 	const struct em_light *l = &b->lights[lo];
 	s->tri = l->tri;
-	if (!em_light_tri_sample(p, &l->g, u, s->bary, &pdf))
-		return false;
+	s->closed = closed && psa[lo] > 0;
+	s->pdf = 0;
+	if (!em_light_tri_sample(p, n, &l->g, u, s->bary, &pdf))
+		return any;
 	s->q = tri_point(l->g.v, s->bary);
 	s->pdf = pick_probability(b, lo) * pdf;
 	return true;
 }
 
-double em_light_pdf(const struct em_bake *b, struct em_vec3 p, uint32_t tri, struct em_vec3 q)
+double em_light_pdf(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n, uint32_t tri,
+		    struct em_vec3 q)
 {
-	/* lights[] is in triangle order */
-	size_t lo = 0, hi = b->nlights;
-	while (lo < hi) {
-		size_t mid = (lo + hi) / 2;
-		if (b->lights[mid].tri < tri)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	if (lo == b->nlights || b->lights[lo].tri != tri)
-		return 0;
-	return pick_probability(b, lo) * em_light_tri_pdf(p, &b->lights[lo].g, q);
+	size_t i;
+	const struct em_light *l = find(b, tri, &i);
+	return l ? pick_probability(b, i) * em_light_tri_pdf(p, n, &l->g, q) : 0;
+}
+
+double em_light_hit_weight(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n,
+			   struct em_vec3 ng, uint32_t tri, struct em_vec3 q, double pdf_bsdf)
+{
+	size_t i;
+	const struct em_light *l = find(b, tri, &i);
+	if (!l)
+		return 1; /* no light sample finds it: all of it is the BSDF's */
+	struct spherical s;
+	if (b->nlights <= EM_LIGHT_CLOSED_MAX && l->uniform && spherical(p, &l->g, &s) &&
+	    above(&s, n, ng))
+		return 0; /* the closed form has counted it */
+	double pl = pick_probability(b, i) * em_light_tri_pdf(p, n, &l->g, q);
+	return pdf_bsdf * pdf_bsdf / (pdf_bsdf * pdf_bsdf + pl * pl);
 }

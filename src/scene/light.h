@@ -3,7 +3,9 @@
  * triangle sampling) when it is seen large, by area when small; and the
  * pdf of any emitter point, so that a BSDF-sampled ray that hits an
  * emitter weighs itself (MIS) against exactly the density the sampler
- * has there. Every pdf is per unit solid angle at the shading point.
+ * has there. Every pdf is per unit solid angle at the shading point;
+ * near a triangle it follows the cosine at that point too (pbrt-v4's
+ * warp product sampling).
  * Private to src/scene/. */
 #ifndef ENVMAP_LIGHT_H
 #define ENVMAP_LIGHT_H
@@ -33,35 +35,76 @@ struct em_light_tri {
 /* t's data for the vertices v. */
 void em_light_tri_prepare(const struct em_vec3 v[3], struct em_light_tri *t);
 
-/* A bake's emitter: the triangle's index and its data. */
+/* A bake's emitter: the triangle's index, its data, and whether its
+ * emission is the same all over it (no map_Ke), ke. */
 struct em_light {
 	uint32_t tri;
+	bool uniform;
+	double ke[3];
 	struct em_light_tri g;
 };
 
 /* A point on triangle v seen from p, for u uniform in [0,1)^2: its
  * barycentric coordinates of v[1] and v[2] in bary, and the pdf of its
- * direction from p; false (nothing set) when p sees no area of it. */
-bool em_light_tri_sample(struct em_vec3 p, const struct em_light_tri *v, const double u[2],
-			 double bary[2], double *pdf);
+ * direction from p; false (nothing set) when p sees no area of it. n is
+ * the unit normal at p: by direction, the density also follows the
+ * cosine to n (roughly: bilinear between the vertices' cosines, floored
+ * at 0.01); a zero n samples the solid angle uniformly. */
+bool em_light_tri_sample(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
+			 const double u[2], double bary[2], double *pdf);
 /* The pdf em_light_tri_sample has for point q of triangle v seen from p
- * (0 when it cannot give q). */
-double em_light_tri_pdf(struct em_vec3 p, const struct em_light_tri *v, struct em_vec3 q);
+ * with normal n (0 when it cannot give q). */
+double em_light_tri_pdf(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
+			struct em_vec3 q);
 
+/* The projected solid angle of triangle v at p, the integral over it of
+ * n . w dw, when p sees it by direction and wholly above the planes of
+ * its unit normals n and ng (ng zero: n's only); otherwise 0. */
+double em_light_tri_psa(struct em_vec3 p, struct em_vec3 n, struct em_vec3 ng,
+			const struct em_light_tri *v);
+
+/* A light sample, and the closed form of the lights that have one.
+ *
+ * Where a light is close (sampled by direction), wholly above the
+ * shading point's horizon (em_light_tri_psa is not 0) and emits the same
+ * all over, its unshadowed irradiance is known exactly: its projected
+ * solid angle times its radiance. With at most EM_LIGHT_CLOSED_MAX
+ * lights, closed_form sums that over all such lights, and the sample only
+ * estimates their shadows, as a control variate: minus cos / pdf when a
+ * sample of such a light (`closed`) is occluded, nothing when not. So
+ * next to a lamp nothing shadows, the estimate is exact where uniform
+ * solid-angle sampling is noisiest (a ceiling 2 cm above it, seen at
+ * grazing angles). A sample of any other light is the usual cos / pdf,
+ * weighted against BSDF sampling. */
+#define EM_LIGHT_CLOSED_MAX 8
 struct em_light_sample {
-	uint32_t tri;     /* the emissive triangle */
-	double bary[2];   /* the point's barycentric u, v on it */
-	struct em_vec3 q; /* the point */
-	double pdf;       /* the pick's probability times the point's pdf */
+	uint32_t tri;          /* the emissive triangle */
+	double bary[2];        /* the point's barycentric u, v on it */
+	struct em_vec3 q;      /* the point */
+	double pdf;            /* the pick's probability times the point's pdf;
+				* 0: no point, only closed_form */
+	bool closed;           /* tri's light is in closed_form */
+	double closed_form[3]; /* sum of projected solid angle times Ke */
 };
 
-/* An emitter point of b seen from p: u_pick picks the triangle, u the
- * point (uniform in [0, 1)). False when b has no lights or p sees no
- * area of the one picked. */
-bool em_light_sample(const struct em_bake *b, struct em_vec3 p, double u_pick,
-		     const double u[2], struct em_light_sample *s);
+/* An emitter point of b seen from p with unit shading normal n (as in
+ * em_light_tri_sample) and geometric normal ng: u_pick picks the
+ * triangle, u the point (uniform in [0, 1)). False when b has no lights,
+ * or when p sees no area of the one picked and no light has a closed
+ * form. */
+bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n,
+		     struct em_vec3 ng, double u_pick, const double u[2],
+		     struct em_light_sample *s);
 /* The pdf em_light_sample has for point q of emissive triangle tri seen
- * from p; 0 for a triangle it never picks. */
-double em_light_pdf(const struct em_bake *b, struct em_vec3 p, uint32_t tri, struct em_vec3 q);
+ * from p with normal n; 0 for a triangle it never picks. */
+double em_light_pdf(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n, uint32_t tri,
+		    struct em_vec3 q);
+/* The MIS weight of a BSDF-sampled ray from p (normals n, ng; its
+ * direction's pdf pdf_bsdf) that hits point q of emissive triangle tri:
+ * the power heuristic against em_light_sample's pdf there, 0 where
+ * em_light_sample's closed form counts all of the light, 1 for a triangle
+ * em_light_sample never picks. */
+double em_light_hit_weight(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n,
+			   struct em_vec3 ng, uint32_t tri, struct em_vec3 q, double pdf_bsdf);
 
 #endif

@@ -159,14 +159,19 @@ static double max3(const double a[3])
 }
 
 /* Next-event estimation from a diffuse point whose rays leave from o:
- * one light sample, weighted against BSDF sampling by the power
- * heuristic. */
+ * the closed form of the lights that have one, and one light sample:
+ * for those lights their shadow, for the others their light weighted
+ * against BSDF sampling by the power heuristic (light.h). */
 static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3 o,
 		   double u_pick, const double u[2], const double beta[3], double L[3],
 		   uint64_t *rays)
 {
 	struct em_light_sample ls;
-	if (!em_light_sample(b, o, u_pick, u, &ls))
+	if (!em_light_sample(b, o, s->n, s->ng, u_pick, u, &ls))
+		return;
+	for (int k = 0; k < 3; k++)
+		L[k] += beta[k] * s->kd[k] * ls.closed_form[k] / EM_PI;
+	if (!(ls.pdf > 0))
 		return;
 	/* from the offset origin, so that the shadow ray stops short of the
 	 * light by an absolute margin, whatever the distance */
@@ -186,14 +191,16 @@ static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3
 	sh.tnear = 0.0f;
 	sh.tfar = (float)(dist - b->eps);
 	(*rays)++;
-	if (em_scene_occluded(b->scene, &sh))
+	bool shadowed = em_scene_occluded(b->scene, &sh);
+	double pl = ls.pdf, pb = cx / EM_PI, f;
+	if (ls.closed && shadowed)
+		f = -cx / (EM_PI * pl); /* what the closed form counted, not there */
+	else if (!ls.closed && !shadowed) /* f cos / pl times pl^2 / (pl^2 + pb^2) */
+		f = cx * pl / (EM_PI * (pl * pl + pb * pb));
+	else
 		return;
 	double ke[3];
 	emission_of(b, ls.tri, ls.bary[0], ls.bary[1], ke);
-	/* f cos / pl times the power heuristic's pl^2 / (pl^2 + pb^2): one
-	 * division */
-	double pl = ls.pdf, pb = cx / EM_PI;
-	double f = cx * pl / (EM_PI * (pl * pl + pb * pb));
 	for (int k = 0; k < 3; k++)
 		L[k] += beta[k] * s->kd[k] * ke[k] * f;
 }
@@ -208,6 +215,8 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 	uint32_t d = dim0 + (dim0 & 1); /* pairs start at even dimensions */
 	double beta[3] = { 1, 1, 1 }, pdf_bsdf = 0;
 	bool specular = true;
+	/* the normals of the surface the ray left */
+	struct em_vec3 n_from = em_vec3(0, 0, 0), ng_from = n_from;
 	struct em_hit h = *first;
 	struct em_vec3 org = em_vec3_from_float(primary->org);
 	struct em_vec3 dir = em_vec3_from_float(primary->dir);
@@ -227,8 +236,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			double w = 1;
 			if (!specular) {
 				/* this emitter could also have been a light sample */
-				double pl = em_light_pdf(b, org, h.tri, s.p);
-				w = pdf_bsdf * pdf_bsdf / (pdf_bsdf * pdf_bsdf + pl * pl);
+				w = em_light_hit_weight(b, org, n_from, ng_from, h.tri, s.p, pdf_bsdf);
 			}
 			for (int k = 0; k < 3; k++)
 				L[k] += beta[k] * s.ke[k] * w;
@@ -261,6 +269,8 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			for (int k = 0; k < 3; k++)
 				beta[k] *= s.kd[k];
 			specular = false;
+			n_from = s.n;
+			ng_from = s.ng;
 		}
 		if (depth + 1 > b->o.max_bounces)
 			return;
