@@ -235,10 +235,10 @@ static void light_tri_sample__irradiance_near_a_triangle__lambert_form_factor(vo
 		}
 }
 
-/* The closed form: Lambert's formula where the point sees the triangle
- * by direction and wholly above both of its planes, 0 where it does not
- * (a vertex below the horizon, by area, or a geometric normal that puts
- * a vertex behind it). */
+/* The closed form: Lambert's formula where the point is near the
+ * triangle and sees it wholly above both of its planes, 0 where it does
+ * not (a vertex below the horizon, far, or a geometric normal that puts a
+ * vertex behind it). */
 static void light_tri_psa__close_and_above__lambert_else_zero(void **state)
 {
 	(void)state;
@@ -251,9 +251,10 @@ static void light_tri_psa__close_and_above__lambert_else_zero(void **state)
 			bool above = true;
 			for (int i = 0; i < 3; i++)
 				above = above && em_vec3_dot(n, em_vec3_sub(tri[i], p)) > 0;
-			bool by_direction = k <= 2; /* the others by area (see points) */
+			/* nearer the plane than the longest edge, sqrt 2 */
+			bool is_near = fabs(p.z) < sqrt(2);
 			double got = em_light_tri_psa(p, n, em_vec3(0, 0, 0), &t);
-			double want = above && by_direction ? lambert(p, n, tri) : 0;
+			double want = above && is_near ? lambert(p, n, tri) : 0;
 			if (!(fabs(got - want) <= 1e-12 * (want > 1 ? want : 1)))
 				fail_msg("point %d, normal %d: %.15g, want %.15g", k, j, got, want);
 			closed += want > 0;
@@ -304,7 +305,8 @@ static void light_sample__two_emitters__picked_by_power_with_the_hit_pdf(void **
 		u[2] = em_qmc_1d(9, i, 2);
 		struct em_light_sample s;
 		assert_true(em_light_sample(b, p, up, up, u[2], u, &s));
-		assert_true(s.analytic == 0); /* both by area from here */
+		/* both far from here: no closed form */
+		assert_true(!s.closed && s.closed_form[0] == 0 && s.closed_form[2] == 0);
 		assert_true(s.tri == 0 || s.tri == 1);
 		picks[s.tri]++;
 		assert_near(s.q.y, 2, 1e-12);
@@ -322,19 +324,24 @@ static void light_sample__two_emitters__picked_by_power_with_the_hit_pdf(void **
 	assert_true(pl > 0);
 	assert_near(em_light_hit_weight(b, p, up, up, 1, q, pb), pb * pb / (pb * pb + pl * pl), 1e-15);
 	assert_true(em_light_hit_weight(b, p, up, up, 2, em_vec3(1, 1, -1), pb) == 1);
-	/* 10 cm under the dim one, facing it: its closed form over its pick's
-	 * probability (a quarter), whatever the point drawn, and a BSDF ray
-	 * that hits it weighs nothing */
+	/* 10 cm under them, facing them: both near, the sum of their closed
+	 * forms, Lambert's formula times Ke, whatever is picked and drawn;
+	 * and a BSDF ray that hits either weighs nothing */
 	struct em_vec3 pc = em_vec3(0.3, 1.9, 0.3);
 	const struct em_vec3 dim[3] = { { 0, 2, 0 }, { 1, 2, 0 }, { 0, 2, 1 } };
+	const struct em_vec3 bright[3] = { { 3, 2, 0 }, { 4, 2, 0 }, { 3, 2, 0.5 } };
+	const double ke_bright[3] = { 6, 3, 9 };
 	for (uint32_t i = 0; i < 64; i++) {
 		double u[2];
 		em_qmc_2d(5, i, 0, u);
 		struct em_light_sample s;
-		assert_true(em_light_sample(b, pc, up, up, 0.2, u, &s));
-		assert_int_equal(s.tri, 0);
-		assert_near(s.analytic, lambert(pc, up, dim) / 0.25, 1e-12);
-		assert_true(em_light_hit_weight(b, pc, up, up, 0, s.q, pb) == 0);
+		assert_true(em_light_sample(b, pc, up, up, (i + 0.5) / 64, u, &s));
+		assert_int_equal(s.tri, i < 16 ? 0 : 1);
+		assert_true(s.closed);
+		for (int k = 0; k < 3; k++)
+			assert_near(s.closed_form[k],
+				    lambert(pc, up, dim) + ke_bright[k] * lambert(pc, up, bright), 1e-12);
+		assert_true(em_light_hit_weight(b, pc, up, up, s.tri, s.q, pb) == 0);
 	}
 	em_bake_free(b);
 	em_mesh_release(&m);
@@ -381,6 +388,33 @@ static void warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments(void
 	}
 }
 
+/* warp.h's atan2 against libm's over the upper half plane: every
+ * octant, the reduction's seams (t = 0.66, the diagonals), and values
+ * from tiny to huge. */
+static void warp_atan2__upper_half_plane__libm_to_a_few_ulps(void **state)
+{
+	(void)state;
+	enum { COUNT = 20000 };
+	for (int i = 0; i <= COUNT; i++) {
+		double a = EM_PI * i / COUNT;
+		const double r[] = { 1, 1e-300, 3e-9, 0.7, 2, 1e12 };
+		for (size_t k = 0; k < sizeof r / sizeof *r; k++) {
+			double y = fabs(r[k] * sin(a)), x = r[k] * cos(a);
+			double got = em_warp_atan2(y, x), want = atan2(y, x);
+			if (!(fabs(got - want) <= 4e-16 * fabs(want) + 1e-320))
+				fail_msg("atan2(%.17g, %.17g): %.17g, libm %.17g", y, x, got, want);
+		}
+	}
+	const double seam[][2] = { { 0.66, 1 }, { 0.6600000000000001, 1 }, { 1, 0.66 }, { 1, 1 },
+				   { 1, -1 }, { 1, -0.66 }, { 0, 1 }, { 0, -1 }, { 1, 0 } };
+	for (size_t k = 0; k < sizeof seam / sizeof *seam; k++) {
+		double got = em_warp_atan2(seam[k][0], seam[k][1]), want = atan2(seam[k][0], seam[k][1]);
+		if (!(fabs(got - want) <= 4e-16 * fabs(want)))
+			fail_msg("atan2(%.17g, %.17g): %.17g, libm %.17g", seam[k][0], seam[k][1], got, want);
+	}
+	assert_true(em_warp_atan2(0, 0) == 0);
+}
+
 /* warp.h's sincos against libm's over its whole range, quadrant ends
  * included, to a few ulps. */
 static void warp_sincos__zero_to_two_pi__libm_to_a_few_ulps(void **state)
@@ -408,6 +442,7 @@ int main(void)
 		cmocka_unit_test(light_sample__two_emitters__picked_by_power_with_the_hit_pdf),
 		cmocka_unit_test(warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments),
 		cmocka_unit_test(warp_sincos__zero_to_two_pi__libm_to_a_few_ulps),
+		cmocka_unit_test(warp_atan2__upper_half_plane__libm_to_a_few_ulps),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

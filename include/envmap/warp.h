@@ -51,6 +51,34 @@ static inline void em_warp_sincos(double x, double *s, double *c)
 	}
 }
 
+/* atan2(y, x) for y >= 0 (an angle in [0, pi]: between two directions,
+ * of a spherical triangle) within a few ulps of libm's, at a fraction of
+ * its cost (the light sampler takes several per shading point): the
+ * argument reduced to [0, 0.66], Moshier's rational approximation there
+ * (Cephes' atan, peak error 2.6e-18), the octant folded back. 0 at 0, 0. */
+static inline double em_warp_atan2(double y, double x)
+{
+	double ax = fabs(x), mx = ax > y ? ax : y, mn = ax > y ? y : ax;
+	if (!(mx > 0))
+		return 0;
+	double t = mn / mx, base = 0, u = t;
+	if (t > 0.66) { /* atan t = pi/4 + atan((t - 1) / (t + 1)) */
+		u = (t - 1) / (t + 1);
+		base = 0.78539816339744830962;
+	}
+	double z = u * u;
+	double p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z -
+		     7.500855792314704667340e1) * z - 1.228866684490136173410e2) * z -
+		   6.485021904942025371773e1;
+	double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z +
+		     4.328810604912902668951e2) * z + 4.853903996359136964868e2) * z +
+		   1.945506571482613964425e2;
+	double r = base + (u + u * z * (p / q));
+	if (y > ax)
+		r = 1.57079632679489661923 - r;
+	return x < 0 ? 3.14159265358979323846 - r : r;
+}
+
 /* A direction about unit n with density cos / pi for u uniform in
  * [0, 1)^2 (Malley's method: a uniform point of the unit disc, radius
  * sqrt(u[0]), lifted onto the hemisphere); u[0] alone sets the cosine,

@@ -43,14 +43,13 @@ void em_light_tri_prepare(const struct em_vec3 v[3], struct em_light_tri *t)
 			fmax(em_vec3_dot(t->e2, t->e2), em_vec3_dot(e3, e3)));
 }
 
-/* True when v seen from p is a spherical triangle of a solid angle that
- * direction sampling takes (light.h). The sampler and the pdf both ask
- * here, so the two always choose the same way. */
-static bool spherical(struct em_vec3 p, const struct em_light_tri *t, struct spherical *s)
+/* The unit directions from p to v's vertices when p is near v, nearer
+ * its plane than its longest edge; false when not (or p is a vertex).
+ * Farther, a triangle is taken by area, as Cycles does: 1/d^2 varies
+ * little over it, and on the lit room the variance was the same at a
+ * fifth less time. */
+static bool near(struct em_vec3 p, const struct em_light_tri *t, struct spherical *s)
 {
-	/* farther from its plane than its longest edge, a triangle is taken
-	 * by area, as Cycles does: 1/d^2 varies little over it, and on the
-	 * lit room the variance was the same at a fifth less time */
 	const struct em_vec3 *v = t->v;
 	double dn = em_vec3_dot(t->n, em_vec3_sub(v[0], p));
 	if (dn * dn >= t->l2max * t->nn)
@@ -58,15 +57,26 @@ static bool spherical(struct em_vec3 p, const struct em_light_tri *t, struct sph
 	s->a = em_vec3_sub(v[0], p);
 	s->b = em_vec3_sub(v[1], p);
 	s->c = em_vec3_sub(v[2], p);
-	if (!em_vec3_unit(&s->a) || !em_vec3_unit(&s->b) || !em_vec3_unit(&s->c))
-		return false;
+	return em_vec3_unit(&s->a) && em_vec3_unit(&s->b) && em_vec3_unit(&s->c);
+}
+
+/* Of a near triangle s: whether its solid angle (set here) is one that
+ * direction sampling takes (light.h). The sampler and the pdf both ask
+ * here, so the two always choose the same way. */
+static bool by_direction(struct spherical *s)
+{
 	/* Van Oosterom and Strackee's formula: one atan2, accurate for
 	 * small triangles too (Girard's angle sum is not) */
 	s->triple = fabs(em_vec3_dot(s->a, em_vec3_cross(s->b, s->c)));
 	double den = 1 + em_vec3_dot(s->a, s->b) + em_vec3_dot(s->b, s->c) +
 		     em_vec3_dot(s->c, s->a);
-	s->area = 2 * atan2(s->triple, den);
+	s->area = 2 * em_warp_atan2(s->triple, den);
 	return s->area >= EM_LIGHT_SPHERICAL_MIN && s->area <= EM_LIGHT_SPHERICAL_MAX;
+}
+
+static bool spherical(struct em_vec3 p, const struct em_light_tri *t, struct spherical *s)
+{
+	return near(p, t, s) && by_direction(s);
 }
 
 /* Arvo's construction: u[0] picks the sub-triangle a b c' of area
@@ -191,7 +201,7 @@ static void arvo_invert(const struct spherical *s, struct em_vec3 w, double u[2]
 	double cpb = em_vec3_dot(cp, s->b);
 	double triple = fabs(em_vec3_dot(s->a, em_vec3_cross(s->b, cp)));
 	double den = 1 + em_vec3_dot(s->a, s->b) + cpb + em_vec3_dot(cp, s->a);
-	u[0] = clamp(2 * atan2(triple, den) / s->area, 0, 1);
+	u[0] = clamp(2 * em_warp_atan2(triple, den) / s->area, 0, 1);
 	u[1] = 1 - cpb > 0 ? clamp((1 - em_vec3_dot(w, s->b)) / (1 - cpb), 0, 1) : 0;
 }
 
@@ -223,25 +233,30 @@ static double projected_solid_angle(const struct spherical *s, struct em_vec3 n)
 		struct em_vec3 g = em_vec3_cross(*v[i], *v[(i + 1) % 3]);
 		double len = em_vec3_len(g);
 		if (len > 0)
-			e += atan2(len, em_vec3_dot(*v[i], *v[(i + 1) % 3])) * em_vec3_dot(n, g) / len;
+			e += em_warp_atan2(len, em_vec3_dot(*v[i], *v[(i + 1) % 3])) *
+			     em_vec3_dot(n, g) / len;
 	}
 	return fabs(e) / 2;
 }
 
-bool em_light_tri_sample(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
-			 const double u[2], double bary[2], double *pdf)
+/* em_light_tri_sample, with v's near directions s from p already found
+ * (near s true) or not (near_known false: found here). */
+static bool sample_tri(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
+		       struct spherical *s, bool near_known, bool is_near, const double u[2],
+		       double bary[2], double *pdf)
 {
-	struct spherical s;
-	if (spherical(p, v, &s)) {
+	if (!near_known)
+		is_near = near(p, v, s);
+	if (is_near && by_direction(s)) {
 		double uw[2] = { u[0], u[1] }, pw = 1, w[4];
 		if (nonzero(n)) {
-			cos_weights(&s, n, w);
+			cos_weights(s, n, w);
 			sample_bilinear(u, w, uw);
 			pw = bilinear_pdf(uw, w);
 		}
-		if (!barycentric(p, v, arvo(&s, uw), bary))
+		if (!barycentric(p, v, arvo(s, uw), bary))
 			return false;
-		*pdf = pw / s.area;
+		*pdf = pw / s->area;
 		return true;
 	}
 	double r = sqrt(u[0]);
@@ -253,6 +268,13 @@ bool em_light_tri_sample(struct em_vec3 p, struct em_vec3 n, const struct em_lig
 	bary[1] = b[1];
 	*pdf = pa;
 	return true;
+}
+
+bool em_light_tri_sample(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
+			 const double u[2], double bary[2], double *pdf)
+{
+	struct spherical s;
+	return sample_tri(p, n, v, &s, false, false, u, bary, pdf);
 }
 
 double em_light_tri_pdf(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
@@ -276,7 +298,7 @@ double em_light_tri_psa(struct em_vec3 p, struct em_vec3 n, struct em_vec3 ng,
 			const struct em_light_tri *v)
 {
 	struct spherical s;
-	return spherical(p, v, &s) && above(&s, n, ng) ? projected_solid_angle(&s, n) : 0;
+	return near(p, v, &s) && above(&s, n, ng) ? projected_solid_angle(&s, n) : 0;
 }
 
 /* ---- the bake's emitters ---- */
@@ -307,19 +329,6 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 {
 	if (!b->nlights)
 		return false;
-	/* the closed form of every light that has one here, summed: one
-	 * light's alone, over its pick's probability, would be as noisy as
-	 * the pick (two triangles of a quad seen very differently) */
-	double psa[EM_LIGHT_CLOSED_MAX];
-	bool closed = b->nlights <= EM_LIGHT_CLOSED_MAX, any = false;
-	s->closed_form[0] = s->closed_form[1] = s->closed_form[2] = 0;
-	for (size_t i = 0; closed && i < b->nlights; i++) {
-		const struct em_light *l = &b->lights[i];
-		psa[i] = l->uniform ? em_light_tri_psa(p, n, ng, &l->g) : 0;
-		for (int k = 0; k < 3; k++)
-			s->closed_form[k] += psa[i] * l->ke[k];
-		any = any || psa[i] > 0;
-	}
 	/* the first light whose cumulative power exceeds u_pick's share */
 	double x = u_pick * b->light_power;
 	size_t lo = 0, hi = b->nlights - 1;
@@ -330,12 +339,34 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 		else
 			hi = mid;
 	}
-	double pdf;
+	/* the closed form of every light that has one here, summed: one
+	 * light's alone, over its pick's probability, would be as noisy as
+	 * the pick (two triangles of a quad seen very differently) */
 	const struct em_light *l = &b->lights[lo];
+	struct spherical sp; /* the picked light's directions */
+	bool closed = b->nlights <= EM_LIGHT_CLOSED_MAX, any = false, sp_near = false;
+	s->closed_form[0] = s->closed_form[1] = s->closed_form[2] = 0;
+	s->closed = false;
+	for (size_t i = 0; closed && i < b->nlights; i++) {
+		const struct em_light *li = &b->lights[i];
+		struct spherical si;
+		bool is_near = near(p, &li->g, &si);
+		if (i == lo) {
+			sp = si;
+			sp_near = is_near;
+		}
+		if (!is_near || !li->uniform || !above(&si, n, ng))
+			continue;
+		double psa = projected_solid_angle(&si, n);
+		for (int k = 0; k < 3; k++)
+			s->closed_form[k] += psa * li->ke[k];
+		any = true;
+		s->closed = s->closed || i == lo;
+	}
+	double pdf;
 	s->tri = l->tri;
-	s->closed = closed && psa[lo] > 0;
 	s->pdf = 0;
-	if (!em_light_tri_sample(p, n, &l->g, u, s->bary, &pdf))
+	if (!sample_tri(p, n, &l->g, &sp, closed, sp_near, u, s->bary, &pdf))
 		return any;
 	s->q = tri_point(l->g.v, s->bary);
 	s->pdf = pick_probability(b, lo) * pdf;
@@ -358,7 +389,7 @@ double em_light_hit_weight(const struct em_bake *b, struct em_vec3 p, struct em_
 	if (!l)
 		return 1; /* no light sample finds it: all of it is the BSDF's */
 	struct spherical s;
-	if (b->nlights <= EM_LIGHT_CLOSED_MAX && l->uniform && spherical(p, &l->g, &s) &&
+	if (b->nlights <= EM_LIGHT_CLOSED_MAX && l->uniform && near(p, &l->g, &s) &&
 	    above(&s, n, ng))
 		return 0; /* the closed form has counted it */
 	double pl = pick_probability(b, i) * em_light_tri_pdf(p, n, &l->g, q);

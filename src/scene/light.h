@@ -58,15 +58,16 @@ double em_light_tri_pdf(struct em_vec3 p, struct em_vec3 n, const struct em_ligh
 			struct em_vec3 q);
 
 /* The projected solid angle of triangle v at p, the integral over it of
- * n . w dw, when p sees it by direction and wholly above the planes of
- * its unit normals n and ng (ng zero: n's only); otherwise 0. */
+ * n . w dw, when p is near it (nearer its plane than its longest edge)
+ * and sees it wholly above the planes of its unit normals n and ng (ng
+ * zero: n's only); otherwise 0. */
 double em_light_tri_psa(struct em_vec3 p, struct em_vec3 n, struct em_vec3 ng,
 			const struct em_light_tri *v);
 
 /* A light sample, and the closed form of the lights that have one.
  *
- * Where a light is close (sampled by direction), wholly above the
- * shading point's horizon (em_light_tri_psa is not 0) and emits the same
+ * Where a light is near, wholly above the shading point's horizon (as
+ * em_light_tri_psa asks) and emits the same
  * all over, its unshadowed irradiance is known exactly: its projected
  * solid angle times its radiance. With at most EM_LIGHT_CLOSED_MAX
  * lights, closed_form sums that over all such lights, and the sample only
