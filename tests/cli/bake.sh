@@ -303,6 +303,44 @@ WANT_OFF=$(awk -v x0="${off:-0.3}" 'BEGIN { n = 200; w = 0.1; h = 2; L = 100; s 
 note "direct light 0.3 m off the centre (texel s $x): $rgb (analytic $WANT_OFF)"
 expect_rgb direct-floor-off-axis "$rgb" "$WANT_OFF $WANT_OFF $WANT_OFF" 0.05
 
+# ... and next to the light, where the sampler counts it in closed form
+# (light.h): the same light 0.1 m over a floor (nearer than its longest
+# edge), the probe 2 cm above the floor. The light is seen from the ray
+# origin, 1e-5 of the scene's extent (8 m) off the floor: h = 0.09992.
+# Unshadowed, the floor is exact but for the texel's footprint (4e-5):
+# the closed form leaves no noise. With a black quad at half height over
+# x > 0 (x 0..0.2), the floor's centre sees exactly half of the light (by
+# symmetry): the shadow rays estimate what the closed form must lose;
+# 1024 spp give it within 4% (the shadow's edge across the light is what
+# converges slowly: the old estimator was as far off).
+ENEAR=$(awk 'BEGIN { n = 400; w = 0.1; h = 0.1 - 8e-5; L = 100; s = 0; d = 2 * w / n
+	for (i = 0; i < n; i++) for (j = 0; j < n; j++) {
+		x = -w + (i + 0.5) * d; y = -w + (j + 0.5) * d; r2 = x * x + y * y + h * h
+		s += h * h / (r2 * r2) }
+	printf "%.6f", L * s * d * d }')
+WANT_NEAR=$(awk "BEGIN { printf \"%.6f\", 0.5 / 3.14159265358979 * $ENEAR }")
+WANT_HALF=$(awk "BEGIN { printf \"%.6f\", 0.5 / 3.14159265358979 * $ENEAR / 2 }")
+note "next to the light: E at the floor centre $ENEAR, floor radiance $WANT_NEAR, half shadowed $WANT_HALF"
+printf 'newmtl floor\nKd 0.5 0.5 0.5\nnewmtl light\nKd 0 0 0\nKe 100 100 100\nnewmtl black\nKd 0 0 0\n' >"$T/near.mtl"
+for shadow in no half; do
+	setup=
+	{
+		echo 'mtllib near.mtl'
+		printf 'v %s\n' '-4 0 -4' '4 0 -4' '4 0 4' '-4 0 4' \
+			'-0.1 0.1 -0.1' '0.1 0.1 -0.1' '0.1 0.1 0.1' '-0.1 0.1 0.1' \
+			'0 0.05 -0.2' '0.2 0.05 -0.2' '0.2 0.05 0.2' '0 0.05 0.2'
+		printf 'usemtl floor\nf 1 4 3 2\nusemtl light\nf 5 6 7 8\n'
+		[ $shadow = no ] || printf 'usemtl black\nf 9 10 11 12\n'
+	} >"$T/near-$shadow.obj"
+	must bake "$T/near-$shadow.obj" --origin 0,0.02,0 --to hcross --size 17 --spp 1024 $F \
+		-o "$T/near-$shadow.exr"
+	rgb "$T/near-$shadow.exr" 0,-1,0 $NEAR
+	want=$WANT_NEAR tol=0.0002
+	[ $shadow = no ] || want=$WANT_HALF tol=0.04
+	note "next to the light, shadow $shadow: floor $rgb (analytic $want)"
+	expect_rgb "near-light-floor-shadow-$shadow" "$rgb" "$want $want $want" $tol
+done
+
 # ==== 5. determinism ====
 setup=
 must bake "$ROOM" --to hcross --size 16 --spp 16 --threads 1 $F -o "$T/det1.exr" &&
