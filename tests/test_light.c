@@ -3,7 +3,7 @@
  * samples lie on the triangle with the pdf the hit path computes, the
  * irradiance it estimates next to and away from a triangle is Lambert's
  * polygon form factor, and a bake's lights are picked by power; the
- * tangent frame and cosine sampler of warp.h. */
+ * closed form and the hit weights of the lights next to a point. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -278,23 +278,44 @@ static const char mtl[] = "newmtl dim\nKd 0 0 0\nKe 1 1 1\n"
 			  "newmtl bright\nKd 0 0 0\nKe 6 3 9\n"
 			  "newmtl wall\nKd 0.5 0.5 0.5\n";
 
+/* A bake of the scene text obj with the materials mtl, written into a
+ * fresh directory *dir (removed by bake_done). */
+struct test_bake {
+	char dir[32], path[64];
+	struct em_mesh m;
+	struct em_bake *b;
+};
+
+static void bake_of(struct test_bake *t, const char *obj, const char *materials)
+{
+	snprintf(t->dir, sizeof t->dir, "/tmp/test_light_XXXXXX");
+	assert_non_null(mkdtemp(t->dir));
+	snprintf(t->path, sizeof t->path, "%s/lights.mtl", t->dir);
+	FILE *f = fopen(t->path, "w");
+	assert_non_null(f);
+	fputs(materials, f);
+	assert_int_equal(fclose(f), 0);
+	struct em_bake_opts o;
+	assert_int_equal(em_obj_parse_mem(obj, strlen(obj), "lights.obj", t->dir, NULL, &t->m, NULL),
+			 EM_OK);
+	em_bake_opts_init(&o);
+	assert_int_equal(em_bake_create(&t->b, &t->m, &o, NULL), EM_OK);
+}
+
+static void bake_done(struct test_bake *t)
+{
+	em_bake_free(t->b);
+	em_mesh_release(&t->m);
+	remove(t->path);
+	rmdir(t->dir);
+}
+
 static void light_sample__two_emitters__picked_by_power_with_the_hit_pdf(void **state)
 {
 	(void)state;
-	char dir[] = "/tmp/test_light_XXXXXX", path[64];
-	assert_non_null(mkdtemp(dir));
-	snprintf(path, sizeof path, "%s/lights.mtl", dir);
-	FILE *f = fopen(path, "w");
-	assert_non_null(f);
-	fputs(mtl, f);
-	assert_int_equal(fclose(f), 0);
-	struct em_mesh m;
-	struct em_bake_opts o;
-	struct em_bake *b;
-	assert_int_equal(em_obj_parse_mem(scene, sizeof scene - 1, "lights.obj", dir, NULL, &m, NULL),
-			 EM_OK);
-	em_bake_opts_init(&o);
-	assert_int_equal(em_bake_create(&b, &m, &o, NULL), EM_OK);
+	struct test_bake t;
+	bake_of(&t, scene, mtl);
+	struct em_bake *b = t.b;
 	assert_int_equal(em_bake_emitters(b), 2);
 	struct em_vec3 p = em_vec3(1.5, 0.5, 0.2), up = em_vec3(0, 1, 0);
 	int picks[2] = { 0, 0 };
@@ -324,109 +345,111 @@ static void light_sample__two_emitters__picked_by_power_with_the_hit_pdf(void **
 	assert_true(pl > 0);
 	assert_near(em_light_hit_weight(b, p, up, up, 1, q, pb), pb * pb / (pb * pb + pl * pl), 1e-15);
 	assert_true(em_light_hit_weight(b, p, up, up, 2, em_vec3(1, 1, -1), pb) == 1);
-	/* 10 cm under them, facing them: both near, the sum of their closed
-	 * forms, Lambert's formula times Ke, whatever is picked and drawn;
-	 * and a BSDF ray that hits either weighs nothing */
-	struct em_vec3 pc = em_vec3(0.3, 1.9, 0.3);
+	bake_done(&t);
+}
+
+/* 10 cm under both, facing them: both near, so the sum of their closed
+ * forms (Lambert's formula times Ke) whatever is picked and drawn; the
+ * shadow samples picked by each light's share of it (Ke summed over the
+ * channels times its projected solid angle), in order, with that pick in
+ * the pdf; and a BSDF ray that hits either weighs nothing. */
+static void light_sample__two_near_emitters__closed_form_picked_by_share(void **state)
+{
+	(void)state;
+	struct test_bake t;
+	bake_of(&t, scene, mtl);
+	struct em_vec3 pc = em_vec3(0.3, 1.9, 0.3), up = em_vec3(0, 1, 0);
 	const struct em_vec3 dim[3] = { { 0, 2, 0 }, { 1, 2, 0 }, { 0, 2, 1 } };
 	const struct em_vec3 bright[3] = { { 3, 2, 0 }, { 4, 2, 0 }, { 3, 2, 0.5 } };
 	const double ke_bright[3] = { 6, 3, 9 };
-	for (uint32_t i = 0; i < 64; i++) {
+	double share0 = 3 * lambert(pc, up, dim), share1 = 18 * lambert(pc, up, bright);
+	double p0 = share0 / (share0 + share1);
+	enum { COUNT = 256 };
+	int picks0 = 0;
+	for (uint32_t i = 0; i < COUNT; i++) {
 		double u[2];
 		em_qmc_2d(5, i, 0, u);
 		struct em_light_sample s;
-		assert_true(em_light_sample(b, pc, up, up, (i + 0.5) / 64, u, &s));
-		assert_int_equal(s.tri, i < 16 ? 0 : 1);
+		assert_true(em_light_sample(t.b, pc, up, up, (i + 0.5) / COUNT, u, &s));
+		assert_int_equal(s.tri, (i + 0.5) / COUNT < p0 ? 0 : 1);
+		picks0 += s.tri == 0;
 		assert_true(s.closed);
 		for (int k = 0; k < 3; k++)
 			assert_near(s.closed_form[k],
 				    lambert(pc, up, dim) + ke_bright[k] * lambert(pc, up, bright), 1e-12);
-		assert_true(em_light_hit_weight(b, pc, up, up, s.tri, s.q, pb) == 0);
+		struct em_light_tri lt;
+		em_light_tri_prepare(s.tri ? bright : dim, &lt);
+		double want = (s.tri ? 1 - p0 : p0) * em_light_tri_pdf(pc, up, &lt, s.q);
+		assert_true(fabs(s.pdf - want) <= 1e-6 * want);
+		assert_true(em_light_hit_weight(t.b, pc, up, up, s.tri, s.q, 0.2) == 0);
 	}
-	em_bake_free(b);
-	em_mesh_release(&m);
-	remove(path);
-	rmdir(dir);
+	/* the dim one is right above: most of the closed form, most picks */
+	assert_true(p0 > 0.5 && abs(picks0 - (int)(p0 * COUNT + 0.5)) <= 1);
+	bake_done(&t);
 }
 
-/* warp.h: the frame is orthonormal and right-handed at the poles, on
- * the equator and between; cosine-weighted directions about n have the
- * moments of the density cos / pi: E[cos] = 2/3, E[cos^2] = 1/2, and
- * their mean direction is 2/3 n. */
-static void warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments(void **state)
+/* Over random points, normals and geometric normals around the two
+ * emitters, the sampler's closed light is exactly the one a BSDF hit
+ * gives no weight (both ask one function); and both kinds occur. */
+static void light_hit_weight__random_points_and_normals__zero_exactly_where_closed(void **state)
 {
 	(void)state;
-	const struct em_vec3 ns[] = { { 0, 0, 1 }, { 0, 0, -1 }, { 0, 1, 0 }, { 1, 0, 0 },
-				      { 0.6, 0, -0.8 }, { 0.48, -0.6, 0.64 }, { 0, 1e-9, -1 } };
-	for (size_t i = 0; i < sizeof ns / sizeof *ns; i++) {
-		struct em_vec3 n = ns[i], t, b;
+	struct test_bake t;
+	bake_of(&t, scene, mtl);
+	uint64_t z = 11;
+	int closed = 0, open = 0;
+	for (int i = 0; i < 20000; i++) {
+		double r[9];
+		for (int k = 0; k < 9; k++) {
+			z = z * 6364136223846793005u + 1442695040888963407u;
+			r[k] = (double)(z >> 11) * 0x1p-53;
+		}
+		struct em_vec3 p = em_vec3(5 * r[0] - 1, 2 + 1.5 * (r[1] - 0.5), 2 * r[2] - 0.5);
+		struct em_vec3 n = em_vec3(r[3] - 0.5, p.y < 2 ? 1 : -1, r[4] - 0.5);
+		struct em_vec3 ng = em_vec3(n.x + 0.6 * (r[5] - 0.5), n.y, n.z + 0.6 * (r[6] - 0.5));
 		em_vec3_unit(&n);
-		em_warp_frame(n, &t, &b);
-		assert_near(em_vec3_dot(t, t), 1, 1e-12);
-		assert_near(em_vec3_dot(b, b), 1, 1e-12);
-		assert_near(em_vec3_dot(t, b), 0, 1e-12);
-		assert_near(em_vec3_dot(t, n), 0, 1e-12);
-		assert_near(em_vec3_dot(b, n), 0, 1e-12);
-		assert_near(em_vec3_dot(em_vec3_cross(t, b), n), 1, 1e-12);
-		enum { COUNT = 4096 };
-		double c1 = 0, c2 = 0;
-		struct em_vec3 mean = em_vec3(0, 0, 0);
-		for (uint32_t j = 0; j < COUNT; j++) {
-			double u[2];
-			em_qmc_2d(7, j, 0, u);
-			struct em_vec3 d = em_warp_cosine(n, u);
-			assert_near(em_vec3_dot(d, d), 1, 1e-12);
-			double c = em_vec3_dot(d, n);
-			assert_true(c >= 0);
-			c1 += c / COUNT;
-			c2 += c * c / COUNT;
-			mean = em_vec3_add(mean, em_vec3_scale(d, 1.0 / COUNT));
-		}
-		assert_near(c1, 2.0 / 3, 1e-4);
-		assert_near(c2, 0.5, 1e-4);
-		assert_near(em_vec3_len(em_vec3_sub(mean, em_vec3_scale(n, 2.0 / 3))), 0, 1e-3);
+		em_vec3_unit(&ng);
+		double u[2] = { r[7], r[8] };
+		struct em_light_sample s;
+		if (!em_light_sample(t.b, p, n, ng, r[8], u, &s) || !(s.pdf > 0))
+			continue;
+		double w = em_light_hit_weight(t.b, p, n, ng, s.tri, s.q, 0.3);
+		if (s.closed != (w == 0))
+			fail_msg("p %g %g %g: closed %d, hit weight %g", p.x, p.y, p.z, s.closed, w);
+		closed += s.closed;
+		open += !s.closed;
 	}
+	assert_true(closed > 1000 && open > 1000);
+	bake_done(&t);
 }
 
-/* warp.h's atan2 against libm's over the upper half plane: every
- * octant, the reduction's seams (t = 0.66, the diagonals), and values
- * from tiny to huge. */
-static void warp_atan2__upper_half_plane__libm_to_a_few_ulps(void **state)
+/* The closed form is for scenes of at most EM_LIGHT_CLOSED_MAX emissive
+ * triangles (each shading point sums it over all of them): with one more,
+ * next to them the sampler has none and the hits are weighed by MIS. */
+static void light_sample__closed_max_lights__closed_form_then_none(void **state)
 {
 	(void)state;
-	enum { COUNT = 20000 };
-	for (int i = 0; i <= COUNT; i++) {
-		double a = EM_PI * i / COUNT;
-		const double r[] = { 1, 1e-300, 3e-9, 0.7, 2, 1e12 };
-		for (size_t k = 0; k < sizeof r / sizeof *r; k++) {
-			double y = fabs(r[k] * sin(a)), x = r[k] * cos(a);
-			double got = em_warp_atan2(y, x), want = atan2(y, x);
-			if (!(fabs(got - want) <= 4e-16 * fabs(want) + 1e-320))
-				fail_msg("atan2(%.17g, %.17g): %.17g, libm %.17g", y, x, got, want);
+	for (int count = EM_LIGHT_CLOSED_MAX; count <= EM_LIGHT_CLOSED_MAX + 1; count++) {
+		char obj[2048];
+		int at = snprintf(obj, sizeof obj, "mtllib lights.mtl\nusemtl lamp\n");
+		for (int i = 0; i < count; i++)
+			at += snprintf(obj + at, sizeof obj - (size_t)at,
+				       "v %d 2 0\nv %d.5 2 0\nv %d 2 0.5\nf -3 -2 -1\n", i, i, i);
+		struct test_bake t;
+		bake_of(&t, obj, "newmtl lamp\nKd 0 0 0\nKe 2 2 2\n");
+		assert_int_equal(em_bake_emitters(t.b), count);
+		struct em_vec3 p = em_vec3(0.2, 1.9, 0.2), up = em_vec3(0, 1, 0);
+		double u[2] = { 0.3, 0.6 };
+		struct em_light_sample s;
+		assert_true(em_light_sample(t.b, p, up, up, 0.01, u, &s));
+		assert_int_equal(s.tri, 0);
+		double w = em_light_hit_weight(t.b, p, up, up, s.tri, s.q, 0.3);
+		if (count <= EM_LIGHT_CLOSED_MAX) {
+			assert_true(s.closed && s.closed_form[0] > 0 && w == 0);
+		} else {
+			assert_true(!s.closed && s.closed_form[0] == 0 && w > 0 && w < 1);
 		}
-	}
-	const double seam[][2] = { { 0.66, 1 }, { 0.6600000000000001, 1 }, { 1, 0.66 }, { 1, 1 },
-				   { 1, -1 }, { 1, -0.66 }, { 0, 1 }, { 0, -1 }, { 1, 0 } };
-	for (size_t k = 0; k < sizeof seam / sizeof *seam; k++) {
-		double got = em_warp_atan2(seam[k][0], seam[k][1]), want = atan2(seam[k][0], seam[k][1]);
-		if (!(fabs(got - want) <= 4e-16 * fabs(want)))
-			fail_msg("atan2(%.17g, %.17g): %.17g, libm %.17g", seam[k][0], seam[k][1], got, want);
-	}
-	assert_true(em_warp_atan2(0, 0) == 0);
-}
-
-/* warp.h's sincos against libm's over its whole range, quadrant ends
- * included, to a few ulps. */
-static void warp_sincos__zero_to_two_pi__libm_to_a_few_ulps(void **state)
-{
-	(void)state;
-	enum { COUNT = 100000 };
-	for (int i = 0; i <= COUNT; i++) {
-		double x = 2 * EM_PI * i / COUNT, sx, cx;
-		em_warp_sincos(x, &sx, &cx);
-		if (!(fabs(sx - sin(x)) <= 5e-16 && fabs(cx - cos(x)) <= 5e-16))
-			fail_msg("x %.17g: sin %.17g cos %.17g, libm %.17g %.17g", x, sx, cx,
-				 sin(x), cos(x));
+		bake_done(&t);
 	}
 }
 
@@ -440,9 +463,9 @@ int main(void)
 		cmocka_unit_test(light_tri_sample__irradiance_near_a_triangle__lambert_form_factor),
 		cmocka_unit_test(light_tri_psa__close_and_above__lambert_else_zero),
 		cmocka_unit_test(light_sample__two_emitters__picked_by_power_with_the_hit_pdf),
-		cmocka_unit_test(warp__frame_and_cosine_sampler__orthonormal_with_cosine_moments),
-		cmocka_unit_test(warp_sincos__zero_to_two_pi__libm_to_a_few_ulps),
-		cmocka_unit_test(warp_atan2__upper_half_plane__libm_to_a_few_ulps),
+		cmocka_unit_test(light_sample__two_near_emitters__closed_form_picked_by_share),
+		cmocka_unit_test(light_hit_weight__random_points_and_normals__zero_exactly_where_closed),
+		cmocka_unit_test(light_sample__closed_max_lights__closed_form_then_none),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -55,12 +55,13 @@ static inline void em_warp_sincos(double x, double *s, double *c)
  * of a spherical triangle) within a few ulps of libm's, at a fraction of
  * its cost (the light sampler takes several per shading point): the
  * argument reduced to [0, 0.66], Moshier's rational approximation there
- * (Cephes' atan, peak error 2.6e-18), the octant folded back. 0 at 0, 0. */
+ * (Cephes' atan, peak error 2.6e-18), the octant folded back. 0 at 0, 0;
+ * NaN for NaN. */
 static inline double em_warp_atan2(double y, double x)
 {
 	double ax = fabs(x), mx = ax > y ? ax : y, mn = ax > y ? y : ax;
 	if (!(mx > 0))
-		return 0;
+		return mx == mx ? 0 : mx; /* NaN stays NaN */
 	double t = mn / mx, base = 0, u = t;
 	if (t > 0.66) { /* atan t = pi/4 + atan((t - 1) / (t + 1)) */
 		u = (t - 1) / (t + 1);

@@ -48,7 +48,7 @@ void em_light_tri_prepare(const struct em_vec3 v[3], struct em_light_tri *t)
  * Farther, a triangle is taken by area, as Cycles does: 1/d^2 varies
  * little over it, and on the lit room the variance was the same at a
  * fifth less time. */
-static bool near(struct em_vec3 p, const struct em_light_tri *t, struct spherical *s)
+static bool nearby(struct em_vec3 p, const struct em_light_tri *t, struct spherical *s)
 {
 	const struct em_vec3 *v = t->v;
 	double dn = em_vec3_dot(t->n, em_vec3_sub(v[0], p));
@@ -74,9 +74,9 @@ static bool by_direction(struct spherical *s)
 	return s->area >= EM_LIGHT_SPHERICAL_MIN && s->area <= EM_LIGHT_SPHERICAL_MAX;
 }
 
-static bool spherical(struct em_vec3 p, const struct em_light_tri *t, struct spherical *s)
+static bool by_solid_angle(struct em_vec3 p, const struct em_light_tri *t, struct spherical *s)
 {
-	return near(p, t, s) && by_direction(s);
+	return nearby(p, t, s) && by_direction(s);
 }
 
 /* Arvo's construction: u[0] picks the sub-triangle a b c' of area
@@ -246,7 +246,7 @@ static bool sample_tri(struct em_vec3 p, struct em_vec3 n, const struct em_light
 		       double bary[2], double *pdf)
 {
 	if (!near_known)
-		is_near = near(p, v, s);
+		is_near = nearby(p, v, s);
 	if (is_near && by_direction(s)) {
 		double uw[2] = { u[0], u[1] }, pw = 1, w[4];
 		if (nonzero(n)) {
@@ -281,7 +281,7 @@ double em_light_tri_pdf(struct em_vec3 p, struct em_vec3 n, const struct em_ligh
 			struct em_vec3 q)
 {
 	struct spherical s;
-	if (!spherical(p, v, &s))
+	if (!by_solid_angle(p, v, &s))
 		return area_pdf(p, v, q);
 	if (!nonzero(n))
 		return 1 / s.area;
@@ -298,7 +298,7 @@ double em_light_tri_psa(struct em_vec3 p, struct em_vec3 n, struct em_vec3 ng,
 			const struct em_light_tri *v)
 {
 	struct spherical s;
-	return near(p, v, &s) && above(&s, n, ng) ? projected_solid_angle(&s, n) : 0;
+	return nearby(p, v, &s) && above(&s, n, ng) ? projected_solid_angle(&s, n) : 0;
 }
 
 /* ---- the bake's emitters ---- */
@@ -324,6 +324,16 @@ static const struct em_light *find(const struct em_bake *b, uint32_t tri, size_t
 	return lo < b->nlights && b->lights[lo].tri == tri ? &b->lights[lo] : NULL;
 }
 
+/* Whether light l has its closed form at p (normals n, ng): both the
+ * sampler and the hit weight ask here, so that they always agree; s gets
+ * l's directions from p when nearby (*is_near). */
+static bool closed_at(const struct em_bake *b, const struct em_light *l, struct em_vec3 p,
+		      struct em_vec3 n, struct em_vec3 ng, struct spherical *s, bool *is_near)
+{
+	*is_near = nearby(p, &l->g, s);
+	return b->nlights <= EM_LIGHT_CLOSED_MAX && *is_near && l->uniform && above(s, n, ng);
+}
+
 bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n,
 		     struct em_vec3 ng, double u_pick, const double u[2], struct em_light_sample *s)
 {
@@ -339,37 +349,67 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 		else
 			hi = mid;
 	}
-	/* the closed form of every light that has one here, summed: one
-	 * light's alone, over its pick's probability, would be as noisy as
-	 * the pick (two triangles of a quad seen very differently) */
-	const struct em_light *l = &b->lights[lo];
-	struct spherical sp; /* the picked light's directions */
-	bool closed = b->nlights <= EM_LIGHT_CLOSED_MAX, any = false, sp_near = false;
+	double pick = pick_probability(b, lo);
 	s->closed_form[0] = s->closed_form[1] = s->closed_form[2] = 0;
 	s->closed = false;
-	for (size_t i = 0; closed && i < b->nlights; i++) {
-		const struct em_light *li = &b->lights[i];
-		struct spherical si;
-		bool is_near = near(p, &li->g, &si);
-		if (i == lo) {
-			sp = si;
-			sp_near = is_near;
-		}
-		if (!is_near || !li->uniform || !above(&si, n, ng))
-			continue;
-		double psa = projected_solid_angle(&si, n);
-		for (int k = 0; k < 3; k++)
-			s->closed_form[k] += psa * li->ke[k];
-		any = true;
-		s->closed = s->closed || i == lo;
-	}
-	double pdf;
-	s->tri = l->tri;
+	s->tri = b->lights[lo].tri;
 	s->pdf = 0;
-	if (!sample_tri(p, n, &l->g, &sp, closed, sp_near, u, s->bary, &pdf))
-		return any;
+	struct spherical sp[EM_LIGHT_CLOSED_MAX];
+	bool sp_near = false, known = b->nlights <= EM_LIGHT_CLOSED_MAX;
+	if (known) {
+		/* the closed form of every light that has one here, summed:
+		 * one light's alone, over its pick's probability, would be as
+		 * noisy as the pick (two triangles of a quad seen very
+		 * differently) */
+		double share[EM_LIGHT_CLOSED_MAX], total = 0, mass = 0, before = 0;
+		bool is_near[EM_LIGHT_CLOSED_MAX], closed[EM_LIGHT_CLOSED_MAX];
+		for (size_t i = 0; i < b->nlights; i++) {
+			const struct em_light *li = &b->lights[i];
+			share[i] = 0;
+			closed[i] = closed_at(b, li, p, n, ng, &sp[i], &is_near[i]);
+			if (!closed[i])
+				continue;
+			double psa = projected_solid_angle(&sp[i], n);
+			for (int k = 0; k < 3; k++)
+				s->closed_form[k] += psa * li->ke[k];
+			share[i] = psa * (li->ke[0] + li->ke[1] + li->ke[2]);
+			total += share[i];
+			double power = pick_probability(b, i);
+			mass += power;
+			before += i < lo ? power : 0;
+		}
+		sp_near = is_near[lo];
+		s->closed = closed[lo];
+		if (closed[lo] && total > 0) {
+			/* the closed lights keep their power's share of the
+			 * picks, but among them a light is picked by its share
+			 * of the closed form: a shadowed sample then takes away
+			 * about what the light gave, and a texel stays near 0
+			 * in a shadow, not far below it. u_pick's place among
+			 * them, kept in order (stratified), picks. */
+			double start = b->light_cdf[lo] / b->light_power - pick;
+			double y = (before + u_pick - start) / mass * total;
+			size_t j = 0, last = lo;
+			for (double acc = 0; j < b->nlights; j++) {
+				if (!(share[j] > 0))
+					continue;
+				last = j;
+				acc += share[j];
+				if (y < acc)
+					break;
+			}
+			lo = j < b->nlights ? j : last;
+			pick = mass * share[lo] / total;
+			s->tri = b->lights[lo].tri;
+			sp_near = is_near[lo];
+		}
+	}
+	const struct em_light *l = &b->lights[lo];
+	double pdf;
+	if (!sample_tri(p, n, &l->g, &sp[known ? lo : 0], known, sp_near, u, s->bary, &pdf))
+		return s->closed_form[0] > 0 || s->closed_form[1] > 0 || s->closed_form[2] > 0;
 	s->q = tri_point(l->g.v, s->bary);
-	s->pdf = pick_probability(b, lo) * pdf;
+	s->pdf = pick * pdf;
 	return true;
 }
 
@@ -389,8 +429,8 @@ double em_light_hit_weight(const struct em_bake *b, struct em_vec3 p, struct em_
 	if (!l)
 		return 1; /* no light sample finds it: all of it is the BSDF's */
 	struct spherical s;
-	if (b->nlights <= EM_LIGHT_CLOSED_MAX && l->uniform && near(p, &l->g, &s) &&
-	    above(&s, n, ng))
+	bool is_near;
+	if (closed_at(b, l, p, n, ng, &s, &is_near))
 		return 0; /* the closed form has counted it */
 	double pl = pick_probability(b, i) * em_light_tri_pdf(p, n, &l->g, q);
 	return pdf_bsdf * pdf_bsdf / (pdf_bsdf * pdf_bsdf + pl * pl);

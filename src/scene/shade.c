@@ -161,10 +161,12 @@ static double max3(const double a[3])
 /* Next-event estimation from a diffuse point whose rays leave from o:
  * the closed form of the lights that have one, and one light sample:
  * for those lights their shadow, for the others their light weighted
- * against BSDF sampling by the power heuristic (light.h). */
+ * against BSDF sampling by the power heuristic (light.h), or all of it
+ * at the path's last point (`last`), where no BSDF ray follows to find
+ * the light's other share. */
 static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3 o,
-		   double u_pick, const double u[2], const double beta[3], double L[3],
-		   uint64_t *rays)
+		   double u_pick, const double u[2], const double beta[3], bool last,
+		   double L[3], uint64_t *rays)
 {
 	struct em_light_sample ls;
 	if (!em_light_sample(b, o, s->n, s->ng, u_pick, u, &ls))
@@ -192,7 +194,7 @@ static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3
 	sh.tfar = (float)(dist - b->eps);
 	(*rays)++;
 	bool shadowed = em_scene_occluded(b->scene, &sh);
-	double pl = ls.pdf, pb = cx / EM_PI, f;
+	double pl = ls.pdf, pb = last ? 0 : cx / EM_PI, f;
 	if (ls.closed && shadowed)
 		f = -cx / (EM_PI * pl); /* what the closed form counted, not there */
 	else if (!ls.closed && !shadowed) /* f cos / pl times pl^2 / (pl^2 + pb^2) */
@@ -260,7 +262,7 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			em_qmc_pair(&pt, d + DIM_LIGHT, ul);
 			em_qmc_pair(&pt, d + DIM_BSDF, ub);
 			if (b->nlights)
-				direct(b, &s, o, uq[0], ul, beta, L, rays);
+				direct(b, &s, o, uq[0], ul, beta, depth == b->o.max_bounces, L, rays);
 			nd = em_warp_cosine(s.n, ub);
 			double cn = em_vec3_dot(s.n, nd);
 			pdf_bsdf = (cn > 0 ? cn : 0) / EM_PI;

@@ -310,9 +310,10 @@ expect_rgb direct-floor-off-axis "$rgb" "$WANT_OFF $WANT_OFF $WANT_OFF" 0.05
 # Unshadowed, the floor is exact but for the texel's footprint (4e-5):
 # the closed form leaves no noise. With a black quad at half height over
 # x > 0 (x 0..0.2), the floor's centre sees exactly half of the light (by
-# symmetry): the shadow rays estimate what the closed form must lose;
-# 1024 spp give it within 4% (the shadow's edge across the light is what
-# converges slowly: the old estimator was as far off).
+# symmetry): the shadow rays estimate what the closed form must lose,
+# within 4 standard errors (--error-out) of the analytic value; and the
+# same light cut into 18 triangles (more than 8: no closed form, the
+# plain estimator weighted by MIS) agrees with it within 4 of theirs.
 ENEAR=$(awk 'BEGIN { n = 400; w = 0.1; h = 0.1 - 8e-5; L = 100; s = 0; d = 2 * w / n
 	for (i = 0; i < n; i++) for (j = 0; j < n; j++) {
 		x = -w + (i + 0.5) * d; y = -w + (j + 0.5) * d; r2 = x * x + y * y + h * h
@@ -322,24 +323,46 @@ WANT_NEAR=$(awk "BEGIN { printf \"%.6f\", 0.5 / 3.14159265358979 * $ENEAR }")
 WANT_HALF=$(awk "BEGIN { printf \"%.6f\", 0.5 / 3.14159265358979 * $ENEAR / 2 }")
 note "next to the light: E at the floor centre $ENEAR, floor radiance $WANT_NEAR, half shadowed $WANT_HALF"
 printf 'newmtl floor\nKd 0.5 0.5 0.5\nnewmtl light\nKd 0 0 0\nKe 100 100 100\nnewmtl black\nKd 0 0 0\n' >"$T/near.mtl"
-for shadow in no half; do
-	setup=
+# near_scene FILE SHADOW(no|half) CUTS: the light as CUTS x CUTS quads
+near_scene() {
 	{
 		echo 'mtllib near.mtl'
 		printf 'v %s\n' '-4 0 -4' '4 0 -4' '4 0 4' '-4 0 4' \
-			'-0.1 0.1 -0.1' '0.1 0.1 -0.1' '0.1 0.1 0.1' '-0.1 0.1 0.1' \
 			'0 0.05 -0.2' '0.2 0.05 -0.2' '0.2 0.05 0.2' '0 0.05 0.2'
-		printf 'usemtl floor\nf 1 4 3 2\nusemtl light\nf 5 6 7 8\n'
-		[ $shadow = no ] || printf 'usemtl black\nf 9 10 11 12\n'
-	} >"$T/near-$shadow.obj"
-	must bake "$T/near-$shadow.obj" --origin 0,0.02,0 --to hcross --size 17 --spp 1024 $F \
-		-o "$T/near-$shadow.exr"
-	rgb "$T/near-$shadow.exr" 0,-1,0 $NEAR
-	want=$WANT_NEAR tol=0.0002
-	[ $shadow = no ] || want=$WANT_HALF tol=0.04
-	note "next to the light, shadow $shadow: floor $rgb (analytic $want)"
-	expect_rgb "near-light-floor-shadow-$shadow" "$rgb" "$want $want $want" $tol
-done
+		printf 'usemtl floor\nf 1 4 3 2\n'
+		[ "$2" = no ] || printf 'usemtl black\nf 5 6 7 8\n'
+		echo 'usemtl light'
+		awk -v n="$3" 'BEGIN { d = 0.2 / n
+			for (j = 0; j < n; j++) for (i = 0; i < n; i++) {
+				x = -0.1 + i * d; z = -0.1 + j * d
+				printf "v %g 0.1 %g\nv %g 0.1 %g\nv %g 0.1 %g\nv %g 0.1 %g\nf -4 -3 -2 -1\n",
+					x, z, x + d, z, x + d, z + d, x, z + d } }'
+	} >"$1"
+}
+# near_bake NAME SHADOW CUTS SPP: $rgb and $se (its standard error) at the floor's centre
+near_bake() {
+	near_scene "$T/near-$1.obj" "$2" "$3"
+	must bake "$T/near-$1.obj" --origin 0,0.02,0 --to hcross --size 17 --spp "$4" $F \
+		-o "$T/near-$1.exr" --error-out "$T/near-$1-se.exr"
+	rgb "$T/near-$1-se.exr" 0,-1,0 $NEAR
+	se=$(echo "$rgb" | cut -d' ' -f1)
+	rgb "$T/near-$1.exr" 0,-1,0 $NEAR
+}
+setup=
+near_bake lit no 1 1024
+note "next to the light, unshadowed: floor $rgb (analytic $WANT_NEAR)"
+expect_rgb near-light-floor-lit "$rgb" "$WANT_NEAR $WANT_NEAR $WANT_NEAR" 0.0002
+setup=
+near_bake half half 1 4096
+half=$(echo "$rgb" | cut -d' ' -f1) half_se=$se
+tol=$(awk -v s="${se:-1}" -v w="$WANT_HALF" 'BEGIN { print 4 * s / w }')
+note "next to the light, half shadowed: floor $rgb, standard error $se (analytic $WANT_HALF)"
+expect_rgb near-light-floor-half-shadowed "$rgb" "$WANT_HALF $WANT_HALF $WANT_HALF" "$tol"
+setup=
+near_bake split half 3 4096
+tol=$(awk -v s="${se:-1}" -v t="${half_se:-1}" -v w="${half:-1}" 'BEGIN { print 4 * sqrt(s * s + t * t) / w }')
+note "the same, the light in 18 triangles (no closed form): floor $rgb, standard error $se"
+expect_rgb near-light-closed-form-against-plain "$rgb" "$half $half $half" "$tol"
 
 # ==== 5. determinism ====
 setup=
