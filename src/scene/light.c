@@ -309,6 +309,14 @@ static double pick_probability(const struct em_bake *b, size_t i)
 	return (b->light_cdf[i] - (i ? b->light_cdf[i - 1] : 0)) / b->light_power;
 }
 
+/* The projected solid angle from which a closed light's shadow samples
+ * follow the cosine exactly (light_cos.c), not roughly (the warp): the
+ * exact ones cost a Newton search, and a light seen smaller gives little
+ * to its shadows. On the lit room, 0.01 cost 3% of the bake's time, 0.003
+ * 7%, 0.001 13%; from 0.003 on the half-shadowed floor of bake.sh has no
+ * texel below 0 (0.01: -6e-4 in its far shadow). */
+#define EM_LIGHT_EXACT_PSA 0.003
+
 /* The light of triangle tri (lights[] is in triangle order), or NULL. */
 static const struct em_light *find(const struct em_bake *b, uint32_t tri, size_t *index)
 {
@@ -355,13 +363,14 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 	s->tri = b->lights[lo].tri;
 	s->pdf = 0;
 	struct spherical sp[EM_LIGHT_CLOSED_MAX];
-	bool sp_near = false, known = b->nlights <= EM_LIGHT_CLOSED_MAX;
+	bool sp_near = false, known = b->nlights <= EM_LIGHT_CLOSED_MAX, exact = false;
 	if (known) {
 		/* the closed form of every light that has one here, summed:
 		 * one light's alone, over its pick's probability, would be as
 		 * noisy as the pick (two triangles of a quad seen very
 		 * differently) */
-		double share[EM_LIGHT_CLOSED_MAX], total = 0, mass = 0, before = 0;
+		double share[EM_LIGHT_CLOSED_MAX], psa[EM_LIGHT_CLOSED_MAX], total = 0, mass = 0,
+		       before = 0;
 		bool is_near[EM_LIGHT_CLOSED_MAX], closed[EM_LIGHT_CLOSED_MAX];
 		for (size_t i = 0; i < b->nlights; i++) {
 			const struct em_light *li = &b->lights[i];
@@ -369,10 +378,10 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 			closed[i] = closed_at(b, li, p, n, ng, &sp[i], &is_near[i]);
 			if (!closed[i])
 				continue;
-			double psa = projected_solid_angle(&sp[i], n);
+			psa[i] = projected_solid_angle(&sp[i], n);
 			for (int k = 0; k < 3; k++)
-				s->closed_form[k] += psa * li->ke[k];
-			share[i] = psa * (li->ke[0] + li->ke[1] + li->ke[2]);
+				s->closed_form[k] += psa[i] * li->ke[k];
+			share[i] = psa[i] * (li->ke[0] + li->ke[1] + li->ke[2]);
 			total += share[i];
 			double power = pick_probability(b, i);
 			mass += power;
@@ -399,6 +408,7 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 					break;
 			}
 			lo = j < b->nlights ? j : last;
+			exact = psa[lo] >= EM_LIGHT_EXACT_PSA;
 			pick = mass * share[lo] / total;
 			s->tri = b->lights[lo].tri;
 			sp_near = is_near[lo];
@@ -406,7 +416,25 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 	}
 	const struct em_light *l = &b->lights[lo];
 	double pdf;
-	if (!sample_tri(p, n, &l->g, &sp[known ? lo : 0], known, sp_near, u, s->bary, &pdf))
+	bool drawn;
+	if (exact) {
+		/* a shadow sample of a light seen large: in proportion to the
+		 * cosine exactly, so that it takes away just the closed form's
+		 * share (seen small, the rough cosine costs less and the
+		 * light's shadows weigh little) */
+		const struct em_vec3 dirs[3] = { sp[lo].a, sp[lo].b, sp[lo].c };
+		struct em_vec3 w;
+		double psa;
+		drawn = em_light_cos_sample(dirs, n, u, &w, &psa) &&
+			barycentric(p, &l->g, w, s->bary);
+		if (drawn)
+			pdf = em_vec3_dot(n, w) / psa;
+		else /* ill-conditioned there: the cosine roughly */
+			drawn = sample_tri(p, n, &l->g, &sp[lo], true, sp_near, u, s->bary, &pdf);
+	} else {
+		drawn = sample_tri(p, n, &l->g, &sp[known ? lo : 0], known, sp_near, u, s->bary, &pdf);
+	}
+	if (!drawn)
 		return s->closed_form[0] > 0 || s->closed_form[1] > 0 || s->closed_form[2] > 0;
 	s->q = tri_point(l->g.v, s->bary);
 	s->pdf = pick * pdf;

@@ -64,6 +64,14 @@ double em_light_tri_pdf(struct em_vec3 p, struct em_vec3 n, const struct em_ligh
 double em_light_tri_psa(struct em_vec3 p, struct em_vec3 n, struct em_vec3 ng,
 			const struct em_light_tri *v);
 
+/* A direction w over the spherical triangle of unit directions v (all
+ * above n's plane) with density exactly n . w / psa, psa its projected
+ * solid angle (set too), for u uniform in [0, 1)^2 (light_cos.c); false
+ * (nothing set but psa) when it is ill-conditioned there: an edge's
+ * great circle within 1e-6 of the pole n. */
+bool em_light_cos_sample(const struct em_vec3 v[3], struct em_vec3 n, const double u[2],
+			 struct em_vec3 *w, double *psa);
+
 /* A light sample, and the closed form of the lights that have one.
  *
  * Where a light is near, wholly above the shading point's horizon (as
