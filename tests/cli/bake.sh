@@ -323,14 +323,18 @@ WANT_NEAR=$(awk "BEGIN { printf \"%.6f\", 0.5 / 3.14159265358979 * $ENEAR }")
 WANT_HALF=$(awk "BEGIN { printf \"%.6f\", 0.5 / 3.14159265358979 * $ENEAR / 2 }")
 note "next to the light: E at the floor centre $ENEAR, floor radiance $WANT_NEAR, half shadowed $WANT_HALF"
 printf 'newmtl floor\nKd 0.5 0.5 0.5\nnewmtl light\nKd 0 0 0\nKe 100 100 100\nnewmtl black\nKd 0 0 0\n' >"$T/near.mtl"
-# near_scene FILE SHADOW(no|half) CUTS: the light as CUTS x CUTS quads
+# near_scene FILE SHADOW(no|half|full) CUTS: the light as CUTS x CUTS quads
 near_scene() {
 	{
 		echo 'mtllib near.mtl'
 		printf 'v %s\n' '-4 0 -4' '4 0 -4' '4 0 4' '-4 0 4' \
 			'0 0.05 -0.2' '0.2 0.05 -0.2' '0.2 0.05 0.2' '0 0.05 0.2'
 		printf 'usemtl floor\nf 1 4 3 2\n'
-		[ "$2" = no ] || printf 'usemtl black\nf 5 6 7 8\n'
+		case $2 in
+		half) printf 'usemtl black\nf 5 6 7 8\n' ;;
+		full) printf 'v %s\n' '-0.2 0.05 -0.2' '0.2 0.05 -0.2' '0.2 0.05 0.2' '-0.2 0.05 0.2'
+			printf 'usemtl black\nf 9 10 11 12\n' ;;
+		esac
 		echo 'usemtl light'
 		awk -v n="$3" 'BEGIN { d = 0.2 / n
 			for (j = 0; j < n; j++) for (i = 0; i < n; i++) {
@@ -358,6 +362,14 @@ half=$(echo "$rgb" | cut -d' ' -f1) half_se=$se
 tol=$(awk -v s="${se:-1}" -v w="$WANT_HALF" 'BEGIN { print 4 * s / w }')
 note "next to the light, half shadowed: floor $rgb, standard error $se (analytic $WANT_HALF)"
 expect_rgb near-light-floor-half-shadowed "$rgb" "$WANT_HALF $WANT_HALF $WANT_HALF" "$tol"
+# ... and with the black quad over the whole light (x, z -0.2..0.2), the
+# floor's centre is in its full shadow: 0, exactly (no light reaches it by
+# any path), although its closed form counts the light: every shadow
+# sample takes it all away again, being drawn by the cosine exactly
+setup=
+near_bake full full 1 256
+note "next to the light, in its full shadow: floor $rgb"
+expect_rgb near-light-floor-full-shadow-exact "$(echo "$rgb" | awk '{ for (i = 1; i <= 3; i++) $i = ($i < 1e-9 && $i > -1e-9) ? 0 : $i; print }')" "0 0 0"
 setup=
 near_bake split half 3 4096
 tol=$(awk -v s="${se:-1}" -v t="${half_se:-1}" -v w="${half:-1}" 'BEGIN { print 4 * sqrt(s * s + t * t) / w }')
