@@ -343,21 +343,23 @@ near_scene() {
 					x, z, x + d, z, x + d, z + d, x, z + d } }'
 	} >"$1"
 }
-# near_bake NAME SHADOW CUTS SPP: $rgb and $se (its standard error) at the floor's centre
+# near_bake NAME SHADOW CUTS SPP FACE: $rgb and $se (its standard error)
+# at the floor's centre (FACE odd: a texel on the axis; 5 is 3 mm of floor
+# either side, where the half shadow's change is odd and averages out)
 near_bake() {
 	near_scene "$T/near-$1.obj" "$2" "$3"
-	must bake "$T/near-$1.obj" --origin 0,0.02,0 --to hcross --size 17 --spp "$4" $F \
+	must bake "$T/near-$1.obj" --origin 0,0.02,0 --to hcross --size "$5" --spp "$4" $F \
 		-o "$T/near-$1.exr" --error-out "$T/near-$1-se.exr"
 	rgb "$T/near-$1-se.exr" 0,-1,0 $NEAR
 	se=$(echo "$rgb" | cut -d' ' -f1)
 	rgb "$T/near-$1.exr" 0,-1,0 $NEAR
 }
 setup=
-near_bake lit no 1 1024
+near_bake lit no 1 16 17
 note "next to the light, unshadowed: floor $rgb (analytic $WANT_NEAR)"
 expect_rgb near-light-floor-lit "$rgb" "$WANT_NEAR $WANT_NEAR $WANT_NEAR" 0.0002
 setup=
-near_bake half half 1 4096
+near_bake half half 1 4096 5
 half=$(echo "$rgb" | cut -d' ' -f1) half_se=$se
 tol=$(awk -v s="${se:-1}" -v w="$WANT_HALF" 'BEGIN { print 4 * s / w }')
 note "next to the light, half shadowed: floor $rgb, standard error $se (analytic $WANT_HALF)"
@@ -367,11 +369,11 @@ expect_rgb near-light-floor-half-shadowed "$rgb" "$WANT_HALF $WANT_HALF $WANT_HA
 # any path), although its closed form counts the light: every shadow
 # sample takes it all away again, being drawn by the cosine exactly
 setup=
-near_bake full full 1 256
+near_bake full full 1 256 5
 note "next to the light, in its full shadow: floor $rgb"
 expect_rgb near-light-floor-full-shadow-exact "$(echo "$rgb" | awk '{ for (i = 1; i <= 3; i++) $i = ($i < 1e-9 && $i > -1e-9) ? 0 : $i; print }')" "0 0 0"
 setup=
-near_bake split half 3 4096
+near_bake split half 3 4096 5
 tol=$(awk -v s="${se:-1}" -v t="${half_se:-1}" -v w="${half:-1}" 'BEGIN { print 4 * sqrt(s * s + t * t) / w }')
 note "the same, the light in 18 triangles (no closed form): floor $rgb, standard error $se"
 expect_rgb near-light-closed-form-against-plain "$rgb" "$half $half $half" "$tol"
