@@ -12,14 +12,12 @@
 #include "test_util.h"
 
 #include "../src/scene/light.h"
+#include "light_fixtures.h"
 #include "envmap/bake.h"
 #include "envmap/obj.h"
 #include "envmap/qmc.h"
 #include "envmap/warp.h"
 
-/* A 1 x 1 right triangle in the plane z = 0 (any winding: emission is
- * two-sided). */
-static const struct em_vec3 tri[3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 } };
 
 /* Where the sampler is tested: next to the triangle (by direction), over
  * a vertex and almost in its plane beside it (by direction), farther
@@ -49,12 +47,6 @@ static struct em_vec3 normal_at(int k, int j)
 	return points[k].z < 0 ? em_vec3_scale(nn, -1.0) : nn; /* face the triangle */
 }
 
-static struct em_vec3 bary_point(const struct em_vec3 v[3], double b1, double b2)
-{
-	return em_vec3(v[0].x * (1 - b1 - b2) + v[1].x * b1 + v[2].x * b2,
-		       v[0].y * (1 - b1 - b2) + v[1].y * b1 + v[2].y * b2,
-		       v[0].z * (1 - b1 - b2) + v[1].z * b1 + v[2].z * b2);
-}
 
 /* The integral over the triangle of pdf(q) |cos| / d^2 dA (the pdf carried
  * from solid angle to area): the midpoint rule on n^2 sub-triangles. */
@@ -174,23 +166,6 @@ static void light_tri_sample__awkward_triangles_and_points__finite_or_refused(vo
 	assert_true(taken > 2000 * 16 / 2);
 }
 
-/* Irradiance at p (normal n) from the triangle at radiance 1: Lambert's
- * formula for a polygon, E = 1/2 sum over edges of the angle the edge
- * subtends times n . (the unit normal of its plane through p). */
-static double lambert(struct em_vec3 p, struct em_vec3 n, const struct em_vec3 v[3])
-{
-	double e = 0;
-	for (int i = 0; i < 3; i++) {
-		struct em_vec3 a = em_vec3_sub(v[i], p), b = em_vec3_sub(v[(i + 1) % 3], p);
-		em_vec3_unit(&a);
-		em_vec3_unit(&b);
-		struct em_vec3 g = em_vec3_cross(a, b);
-		double theta = atan2(em_vec3_len(g), em_vec3_dot(a, b));
-		em_vec3_unit(&g);
-		e += theta * em_vec3_dot(n, g);
-	}
-	return fabs(e) / 2;
-}
 
 /* The same estimated from N samples of the light sampler. */
 static double estimate(struct em_vec3 p, struct em_vec3 n, const struct em_vec3 v[3],
@@ -264,82 +239,6 @@ static void light_tri_psa__close_and_above__lambert_else_zero(void **state)
 			assert_true(em_light_tri_psa(p, n, ng, &t) == 0);
 		}
 	assert_true(closed >= 4);
-}
-
-/* The cosine sampler (light_cos.c): its projected solid angle is
- * Lambert's, its directions lie in the triangle, and their density is n .
- * w / psa: the mean of w over 16384 of them (a net: measured within
- * 1e-4; uniform directions are 0.17 off) is the cosine-weighted mean
- * direction by the midpoint rule (1000^2 cells), with the pole inside
- * the triangle, outside it, and on an edge's great circle. */
-static void light_cos_sample__pole_inside_and_out__cosine_density(void **state)
-{
-	(void)state;
-	const struct em_vec3 cases[][2] = {
-		{ { 0.3, 0.3, 0.05 }, { 0, 0, 1 } },     /* pole inside, 5 cm */
-		{ { 0.3, 0.3, 0.3 }, { 0.3, -0.2, 1 } }, /* inside, tilted */
-		{ { 1.2, 0.5, 0.02 }, { 0, 0, 1 } },     /* outside, near the plane */
-		{ { -0.4, 0.3, 0.3 }, { 0.2, 0.1, 1 } }, /* outside */
-		{ { 0.5, 0.5, 0.4 }, { -0.3, 0.1, 1 } }, /* beyond the hypotenuse */
-		/* an edge's great circle through the pole (axis-aligned walls
-		 * and lamps): it projects to a line through the disc's centre */
-		{ { 1.3, 0, 0.3 }, { 0.3, 0, 1 } },
-		{ { 0.25, 0.25, 0.02 }, { 0, 0, 1 } },   /* inside, by the hypotenuse */
-	};
-	int run = 0;
-	for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
-		struct em_vec3 p = cases[c][0], n = cases[c][1];
-		em_vec3_unit(&n);
-		n = em_vec3_scale(n, -1.0); /* the triangle is below every point */
-		struct em_vec3 v[3];
-		for (int k = 0; k < 3; k++) {
-			v[k] = em_vec3_sub(tri[k], p);
-			em_vec3_unit(&v[k]);
-		}
-		double want_psa = lambert(p, n, tri), psa = -1;
-		/* the cosine-weighted mean direction, by the midpoint rule */
-		struct em_vec3 want = em_vec3(0, 0, 0);
-		enum { M = 1000 };
-		for (int i = 0; i < M; i++)
-			for (int j = 0; i + j < M; j++)
-				for (int up = 0; up < 2 && i + j + up < M; up++) {
-					double b1 = (i + (up ? 2.0 : 1.0) / 3) / M, b2 = (j + (up ? 2.0 : 1.0) / 3) / M;
-					struct em_vec3 d = em_vec3_sub(bary_point(tri, b1, b2), p);
-					double d2 = em_vec3_dot(d, d);
-					em_vec3_unit(&d);
-					double dw = fabs(d.z) / d2 * 0.5 / ((double)M * M); /* cos_l dA / d^2 */
-					want = em_vec3_add(want, em_vec3_scale(d, em_vec3_dot(n, d) * dw));
-				}
-		want = em_vec3_scale(want, 1 / want_psa);
-		struct em_vec3 mean = em_vec3(0, 0, 0);
-		enum { COUNT = 16384 };
-		int got = 0;
-		for (uint32_t i = 0; i < COUNT; i++) {
-			double u[2];
-			em_qmc_2d(13 + c, i, 0, u);
-			struct em_vec3 w;
-			if (!em_light_cos_sample(v, n, u, &w, &psa))
-				continue;
-			got++;
-			assert_near(em_vec3_dot(w, w), 1, 1e-12);
-			for (int k = 0; k < 3; k++) /* inside every edge's plane */
-				assert_true(em_vec3_dot(w, em_vec3_cross(v[k], v[(k + 1) % 3])) *
-						    em_vec3_dot(v[(k + 2) % 3],
-								em_vec3_cross(v[k], v[(k + 1) % 3])) >= -1e-12);
-			mean = em_vec3_add(mean, em_vec3_scale(w, 1.0 / COUNT));
-		}
-		if (got == 0)
-			continue;
-		run++;
-		assert_int_equal(got, COUNT);
-		if (!(fabs(psa - want_psa) <= 1e-10 * want_psa))
-			fail_msg("case %zu: psa %.15g, Lambert %.15g", c, psa, want_psa);
-		double err = em_vec3_len(em_vec3_sub(mean, want));
-		if (!(err <= 2e-4))
-			fail_msg("case %zu: mean direction %g %g %g, want %g %g %g", c, mean.x, mean.y,
-				 mean.z, want.x, want.y, want.z);
-	}
-	assert_int_equal(run, 7);
 }
 
 /* ---- a bake's lights ---- */
@@ -541,7 +440,6 @@ int main(void)
 		cmocka_unit_test(light_tri_sample__awkward_triangles_and_points__finite_or_refused),
 		cmocka_unit_test(light_tri_sample__irradiance_near_a_triangle__lambert_form_factor),
 		cmocka_unit_test(light_tri_psa__close_and_above__lambert_else_zero),
-		cmocka_unit_test(light_cos_sample__pole_inside_and_out__cosine_density),
 		cmocka_unit_test(light_sample__two_emitters__picked_by_power_with_the_hit_pdf),
 		cmocka_unit_test(light_sample__two_near_emitters__closed_form_picked_by_share),
 		cmocka_unit_test(light_hit_weight__random_points_and_normals__zero_exactly_where_closed),

@@ -364,6 +364,7 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 	s->pdf = 0;
 	struct spherical sp[EM_LIGHT_CLOSED_MAX];
 	bool sp_near = false, known = b->nlights <= EM_LIGHT_CLOSED_MAX, exact = false;
+	double psa_lo = 0; /* Lambert's, to check the exact sampler's against */
 	if (known) {
 		/* the closed form of every light that has one here, summed:
 		 * one light's alone, over its pick's probability, would be as
@@ -409,6 +410,7 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 			}
 			lo = j < b->nlights ? j : last;
 			exact = psa[lo] >= EM_LIGHT_EXACT_PSA;
+			psa_lo = psa[lo];
 			pick = mass * share[lo] / total;
 			s->tri = b->lights[lo].tri;
 			sp_near = is_near[lo];
@@ -426,7 +428,7 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 		struct em_vec3 w;
 		double psa;
 		drawn = em_light_cos_sample(dirs, n, u, &w, &psa) &&
-			barycentric(p, &l->g, w, s->bary);
+			fabs(psa - psa_lo) <= 1e-6 * psa_lo && barycentric(p, &l->g, w, s->bary);
 		if (drawn)
 			pdf = em_vec3_dot(n, w) / psa;
 		else /* ill-conditioned there: the cosine roughly */

@@ -67,8 +67,9 @@ double em_light_tri_psa(struct em_vec3 p, struct em_vec3 n, struct em_vec3 ng,
 /* A direction w over the spherical triangle of unit directions v (all
  * above n's plane) with density exactly n . w / psa, psa its projected
  * solid angle (set too), for u uniform in [0, 1)^2 (light_cos.c); false
- * (nothing set but psa) when it is ill-conditioned there: an edge's
- * great circle within 1e-6 of the pole n. */
+ * when it is ill-conditioned: a vertex within 1e-6 of the pole n, an
+ * edge's great circle through it (within 1e-9), a psa under 1e-8. The
+ * caller checks psa against Lambert's formula too. */
 bool em_light_cos_sample(const struct em_vec3 v[3], struct em_vec3 n, const double u[2],
 			 struct em_vec3 *w, double *psa);
 
@@ -105,7 +106,8 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 		     struct em_vec3 ng, double u_pick, const double u[2],
 		     struct em_light_sample *s);
 /* The pdf em_light_sample has for point q of emissive triangle tri seen
- * from p with normal n; 0 for a triangle it never picks. */
+ * from p with normal n, for a light not in closed form there (MIS never
+ * asks for those: their hits weigh 0); 0 for a triangle it never picks. */
 double em_light_pdf(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n, uint32_t tri,
 		    struct em_vec3 q);
 /* The MIS weight of a BSDF-sampled ray from p (normals n, ng; its

@@ -82,8 +82,10 @@ static double between(const struct piece *q, double t)
 	return q->near_arc ? g - (sweep(q, 0, t) - q->at_lo[0]) : g;
 }
 
+/* q between the rays lo and hi; with `swept`, its arcs' sweeps at lo and
+ * its area too (a probe of an arc's radius needs neither). */
 static void piece_of(struct piece *q, const struct arc *near_arc, const struct arc *far_arc,
-		     const double lo[2], const double hi[2])
+		     const double lo[2], const double hi[2], bool swept)
 {
 	q->near_arc = near_arc;
 	q->far_arc = far_arc;
@@ -106,9 +108,9 @@ static void piece_of(struct piece *q, const struct arc *near_arc, const struct a
 		q->k[j][1] = cp[0] * e->cp + cp[1] * e->sp;
 		q->k[j][2] = e->cp * q->c[1] - e->sp * q->c[0];
 		q->k[j][3] = e->cp * cp[1] - e->sp * cp[0];
-		q->at_lo[j] = sweep(q, j, q->t_lo);
+		q->at_lo[j] = swept ? sweep(q, j, q->t_lo) : 0;
 	}
-	q->area = between(q, q->t_hi);
+	q->area = swept ? between(q, q->t_hi) : 0;
 }
 
 /* The ray T of piece q where the area swept from its first ray is f:
@@ -173,8 +175,11 @@ bool em_light_cos_sample(const struct em_vec3 v[3], struct em_vec3 n, const doub
 	double dir[3][2], turn = 0; /* the vertices' unit directions on the disc */
 	for (int k = 0; k < 3; k++) {
 		double xt = em_vec3_dot(v[k], t), xb = em_vec3_dot(v[k], b), r = sqrt(xt * xt + xb * xb);
-		if (!(em_vec3_dot(v[k], n) > 0) || !(r > 1e-12))
-			return false; /* below the horizon, or a vertex at the pole */
+		/* below the horizon, or a vertex at the pole: its edges' arcs
+		 * then pass through O, radial but not of one angle (a
+		 * review measured psa 75% off at 1e-9 from it) */
+		if (!(em_vec3_dot(v[k], n) > 0) || !(r > 1e-6))
+			return false;
 		dir[k][0] = xt / r;
 		dir[k][1] = xb / r;
 		e[k].from = angle(xb, xt);
@@ -196,7 +201,7 @@ bool em_light_cos_sample(const struct em_vec3 v[3], struct em_vec3 n, const doub
 		for (int k = 0; k < 3; k++)
 			if (!e[k].radial)
 				piece_of(&pc[np++], NULL, &e[k], dir[turn > 0 ? k : (k + 1) % 3],
-					 dir[turn > 0 ? (k + 1) % 3 : k]);
+					 dir[turn > 0 ? (k + 1) % 3 : k], true);
 	} else {
 		/* O outside: the vertices' angles from the first; the region
 		 * lies between the least and the most, the middle one splits it
@@ -219,22 +224,26 @@ bool em_light_cos_sample(const struct em_vec3 v[3], struct em_vec3 n, const doub
 			return false;
 		/* the middle vertex beyond the direct edge, or short of it */
 		struct piece probe;
-		piece_of(&probe, NULL, direct, dir[lo], dir[hi]);
+		piece_of(&probe, NULL, direct, dir[lo], dir[hi], false);
 		double xt = em_vec3_dot(v[mid], t), xb = em_vec3_dot(v[mid], b);
 		double tm = (probe.c[0] * dir[mid][1] - probe.c[1] * dir[mid][0]) /
 			    (probe.c[0] * dir[mid][0] + probe.c[1] * dir[mid][1]);
 		bool mid_far = xt * xt + xb * xb > r2(&probe, 1, tm);
 		const int ends[2][2] = { { lo, mid }, { mid, hi } };
 		for (int j = 0; j < 2; j++) {
-			if (side[j]->radial || !(d[ends[j][1]] - d[ends[j][0]] > 0))
+			double span = d[ends[j][1]] - d[ends[j][0]];
+			if (side[j]->radial && span > 1e-9)
+				return false; /* a radial edge spanning an angle */
+			if (side[j]->radial || !(span > 0))
 				continue;
 			piece_of(&pc[np++], mid_far ? direct : side[j], mid_far ? side[j] : direct,
-				 dir[ends[j][0]], dir[ends[j][1]]);
+				 dir[ends[j][0]], dir[ends[j][1]], true);
 		}
 	}
 	for (int k = 0; k < np; k++)
 		*psa += pc[k].area > 0 ? pc[k].area : 0;
-	if (!(*psa > 0))
+	/* a tiny triangle's area is lost in the sweeps' cancellation */
+	if (!(*psa > 1e-8))
 		return false;
 	/* a piece by u[0], the ray by the rest of it */
 	double f = u[0] * *psa;
