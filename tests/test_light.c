@@ -323,8 +323,9 @@ static void light_sample__two_emitters__picked_by_power_with_the_hit_pdf(void **
 	bake_done(&t);
 }
 
-/* 10 cm under both, facing them: both near, so the sum of their closed
- * forms (Lambert's formula times Ke) whatever is picked and drawn; the
+/* 10 cm under both, between them, facing them: both near (within two
+ * longest edges of their centres), so the sum of their closed forms
+ * (Lambert's formula times Ke) whatever is picked and drawn; the
  * shadow samples picked by each light's share of it (Ke summed over the
  * channels times its projected solid angle), in order, and drawn by the
  * cosine, with that pick in the pdf; and a BSDF ray that hits either
@@ -334,7 +335,7 @@ static void light_sample__two_near_emitters__closed_form_picked_by_share(void **
 	(void)state;
 	struct test_bake t;
 	bake_of(&t, scene, mtl);
-	struct em_vec3 pc = em_vec3(0.3, 1.9, 0.3), up = em_vec3(0, 1, 0);
+	struct em_vec3 pc = em_vec3(2, 1.9, 0.25), up = em_vec3(0, 1, 0);
 	const struct em_vec3 dim[3] = { { 0, 2, 0 }, { 1, 2, 0 }, { 0, 2, 1 } };
 	const struct em_vec3 bright[3] = { { 3, 2, 0 }, { 4, 2, 0 }, { 3, 2, 0.5 } };
 	const double ke_bright[3] = { 6, 3, 9 };
@@ -353,16 +354,33 @@ static void light_sample__two_near_emitters__closed_form_picked_by_share(void **
 		for (int k = 0; k < 3; k++)
 			assert_near(s.closed_form[k],
 				    lambert(pc, up, dim) + ke_bright[k] * lambert(pc, up, bright), 1e-12);
-		/* drawn by the cosine exactly: pdf cos / psa */
+		/* drawn by the cosine exactly (pdf cos / psa) where it is seen
+		 * large enough, roughly (the warp) where not */
 		struct em_vec3 w = em_vec3_sub(s.q, pc);
 		em_vec3_unit(&w);
-		double want = (s.tri ? 1 - p0 : p0) * em_vec3_dot(up, w) /
-			      lambert(pc, up, s.tri ? bright : dim);
-		assert_true(fabs(s.pdf - want) <= 1e-9 * want);
+		double psa = lambert(pc, up, s.tri ? bright : dim);
+		struct em_light_tri lt;
+		em_light_tri_prepare(s.tri ? bright : dim, &lt);
+		double want = (s.tri ? 1 - p0 : p0) *
+			      (psa >= EM_LIGHT_EXACT_PSA ? em_vec3_dot(up, w) / psa
+							 : em_light_tri_pdf(pc, up, &lt, s.q));
+		assert_true(fabs(s.pdf - want) <= 1e-6 * want);
 		assert_true(em_light_hit_weight(t.b, pc, up, up, s.tri, s.q, 0.2) == 0);
 	}
-	/* the dim one is right above: most of the closed form, most picks */
-	assert_true(p0 > 0.5 && abs(picks0 - (int)(p0 * COUNT + 0.5)) <= 1);
+	/* the bright one is nearer and brighter: most of the closed form,
+	 * most of the picks */
+	assert_true(p0 > 0.01 && p0 < 0.5 && abs(picks0 - (int)(p0 * COUNT + 0.5)) <= 1);
+	/* beyond two longest edges of the dim one's centre (and by its
+	 * corner), only the bright one has its closed form */
+	struct em_vec3 pf = em_vec3(3.2, 1.9, 0.2);
+	double u[2] = { 0.5, 0.5 };
+	struct em_light_sample s;
+	assert_true(em_light_sample(t.b, pf, up, up, 0.1, u, &s));
+	for (int k = 0; k < 3; k++)
+		assert_near(s.closed_form[k], ke_bright[k] * lambert(pf, up, bright), 1e-12);
+	assert_int_equal(s.tri, 0); /* the dim one, by power: the usual estimate */
+	assert_false(s.closed);
+	assert_true(em_light_hit_weight(t.b, pf, up, up, 0, s.q, 0.2) > 0);
 	bake_done(&t);
 }
 

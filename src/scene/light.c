@@ -41,6 +41,7 @@ void em_light_tri_prepare(const struct em_vec3 v[3], struct em_light_tri *t)
 	struct em_vec3 e3 = em_vec3_sub(v[2], v[1]);
 	t->l2max = fmax(em_vec3_dot(t->e1, t->e1),
 			fmax(em_vec3_dot(t->e2, t->e2), em_vec3_dot(e3, e3)));
+	t->centre = em_vec3_scale(em_vec3_add(em_vec3_add(v[0], v[1]), v[2]), 1.0 / 3);
 }
 
 /* The unit directions from p to v's vertices when p is near v, nearer
@@ -309,13 +310,6 @@ static double pick_probability(const struct em_bake *b, size_t i)
 	return (b->light_cdf[i] - (i ? b->light_cdf[i - 1] : 0)) / b->light_power;
 }
 
-/* The projected solid angle from which a closed light's shadow samples
- * follow the cosine exactly (light_cos.c), not roughly (the warp): the
- * exact ones cost a Newton search, and a light seen smaller gives little
- * to its shadows. On the lit room, 0.01 cost 3% of the bake's time, 0.003
- * 7%, 0.001 13%; from 0.003 on the half-shadowed floor of bake.sh has no
- * texel below 0 (0.01: -6e-4 in its far shadow). */
-#define EM_LIGHT_EXACT_PSA 0.003
 
 /* The light of triangle tri (lights[] is in triangle order), or NULL. */
 static const struct em_light *find(const struct em_bake *b, uint32_t tri, size_t *index)
@@ -339,7 +333,10 @@ static bool closed_at(const struct em_bake *b, const struct em_light *l, struct 
 		      struct em_vec3 n, struct em_vec3 ng, struct spherical *s, bool *is_near)
 {
 	*is_near = nearby(p, &l->g, s);
-	return b->nlights <= EM_LIGHT_CLOSED_MAX && *is_near && l->uniform && above(s, n, ng);
+	struct em_vec3 d = em_vec3_sub(l->g.centre, p);
+	return b->nlights <= EM_LIGHT_CLOSED_MAX && *is_near && l->uniform &&
+	       em_vec3_dot(d, d) < EM_LIGHT_CLOSED_REACH * EM_LIGHT_CLOSED_REACH * l->g.l2max &&
+	       above(s, n, ng);
 }
 
 bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n,

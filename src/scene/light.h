@@ -26,9 +26,9 @@ struct em_bake;
 
 /* What the sampler needs of a triangle, computed once per emitter: its
  * vertices, edges from v[0], their cross product n (twice the area along
- * the normal), |n|^2 and the longest edge squared. */
+ * the normal), its centroid, |n|^2 and the longest edge squared. */
 struct em_light_tri {
-	struct em_vec3 v[3], e1, e2, n;
+	struct em_vec3 v[3], e1, e2, n, centre;
 	double nn, l2max;
 };
 
@@ -75,8 +75,9 @@ bool em_light_cos_sample(const struct em_vec3 v[3], struct em_vec3 n, const doub
 
 /* A light sample, and the closed form of the lights that have one.
  *
- * Where a light is near, wholly above the shading point's horizon (as
- * em_light_tri_psa asks) and emits the same
+ * Where a light is near (as em_light_tri_psa asks, and within
+ * EM_LIGHT_CLOSED_REACH longest edges of its centre), wholly above the
+ * shading point's horizon and emits the same
  * all over, its unshadowed irradiance is known exactly: its projected
  * solid angle times its radiance. With at most EM_LIGHT_CLOSED_MAX
  * lights, closed_form sums that over all such lights, and the sample only
@@ -87,6 +88,18 @@ bool em_light_cos_sample(const struct em_vec3 v[3], struct em_vec3 n, const doub
  * grazing angles). A sample of any other light is the usual cos / pdf,
  * weighted against BSDF sampling. */
 #define EM_LIGHT_CLOSED_MAX 8
+/* Farther, a light gets the usual estimate: seen small, it is little of
+ * the noise, and its closed form would cost as much as a large one's. On
+ * the lit room, reach 2 took 12% off the bake's time with the MSE the
+ * same (to 2e-4, relative); reach 1.4 as well, 0.5 lost half the gain. */
+#define EM_LIGHT_CLOSED_REACH 2
+/* The projected solid angle from which a closed light's shadow samples
+ * follow the cosine exactly (light_cos.c), not roughly (the warp): the
+ * exact ones cost a Newton search, and a light seen smaller gives little
+ * to its shadows. On the lit room, 0.01 cost 3% of the bake's time, 0.003
+ * 7%, 0.001 13%; from 0.003 on the half-shadowed floor of bake.sh has no
+ * texel below 0 (0.01: -6e-4 in its far shadow). */
+#define EM_LIGHT_EXACT_PSA 0.003
 struct em_light_sample {
 	uint32_t tri;          /* the emissive triangle */
 	double bary[2];        /* the point's barycentric u, v on it */
