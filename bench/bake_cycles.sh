@@ -15,7 +15,7 @@
 #      envmap (defaults) against Cycles (16 bounces, --importer new), path
 #      tracing alone (envmap's --stats trace, Cycles' log from its first
 #      sample to Finished) and whole processes; and envmap's 1 -> 2 thread
-#      scaling of path shading (trace time). Goal 1.9x.
+#      scaling of path shading (trace time, best of 3 each). Goal 1.9x.
 # The reference (Cycles 4096 spp, ~15 minutes on 2 cores) and the sphere
 # are made once under build/bench/. Without blender: a skip message.
 set -eu
@@ -80,6 +80,13 @@ for i in 1 2; do
 	bake "$dir/sphere.exr" --spp $spp --stats --threads 1 2> "$dir/stats"
 	t1=$(best "$t1" "$(trace)")
 done
+# the scaling's two timings alone vary by 10-20% from run to run on this
+# shared machine (the CPU time does not: 6.06 s on one thread, 6.15 s on
+# two): a third pair of runs, best of three each
+bake "$dir/sphere.exr" --spp $spp --stats 2> "$dir/stats"
+t2=$(best "$t2" "$(trace)")
+bake "$dir/sphere.exr" --spp $spp --stats --threads 1 2> "$dir/stats"
+t1=$(best "$t1" "$(trace)")
 awk -v p=$paths -v s=$spp -v e="$ours" -v t="$t2" -v c="$samp" -v w="$wall" 'BEGIN {
 	printf "3. paths/s, 1M-triangle lit sphere, 512x256, %d spp: path tracing alone envmap %.3f M (trace %.2f s), Cycles %.3f M (sampling %.2f s): %.2fx; whole processes %.2f s and %.2f s: %.2fx\n",
 		s, p / t / 1e6, t, p / c / 1e6, c, c / t, e, w, w / e }'
