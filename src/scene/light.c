@@ -64,20 +64,20 @@ static bool nearby(struct em_vec3 p, const struct em_light_tri *t, struct spheri
 /* Of a near triangle s: whether its solid angle (set here) is one that
  * direction sampling takes (light.h). The sampler and the pdf both ask
  * here, so the two always choose the same way. */
-static bool by_direction(struct spherical *s)
+/* The solid angle of the spherical triangle of unit a, b, c, and in
+ * *triple |a . (b x c)|: Van Oosterom and Strackee's formula, one atan2,
+ * accurate for small triangles too (Girard's angle sum is not). */
+static double solid_angle(struct em_vec3 a, struct em_vec3 b, struct em_vec3 c, double *triple)
 {
-	/* Van Oosterom and Strackee's formula: one atan2, accurate for
-	 * small triangles too (Girard's angle sum is not) */
-	s->triple = fabs(em_vec3_dot(s->a, em_vec3_cross(s->b, s->c)));
-	double den = 1 + em_vec3_dot(s->a, s->b) + em_vec3_dot(s->b, s->c) +
-		     em_vec3_dot(s->c, s->a);
-	s->area = 2 * em_warp_atan2(s->triple, den);
-	return s->area >= EM_LIGHT_SPHERICAL_MIN && s->area <= EM_LIGHT_SPHERICAL_MAX;
+	*triple = fabs(em_vec3_dot(a, em_vec3_cross(b, c)));
+	double den = 1 + em_vec3_dot(a, b) + em_vec3_dot(b, c) + em_vec3_dot(c, a);
+	return 2 * em_warp_atan2(*triple, den);
 }
 
-static bool by_solid_angle(struct em_vec3 p, const struct em_light_tri *t, struct spherical *s)
+static bool by_direction(struct spherical *s)
 {
-	return nearby(p, t, s) && by_direction(s);
+	s->area = solid_angle(s->a, s->b, s->c, &s->triple);
+	return s->area >= EM_LIGHT_SPHERICAL_MIN && s->area <= EM_LIGHT_SPHERICAL_MAX;
 }
 
 /* Arvo's construction: u[0] picks the sub-triangle a b c' of area
@@ -197,12 +197,9 @@ static void arvo_invert(const struct spherical *s, struct em_vec3 w, double u[2]
 		return; /* w is b: every u[0] gives it, at u[1] = 0 */
 	if (em_vec3_dot(cp, em_vec3_add(s->a, s->c)) < 0)
 		cp = em_vec3_scale(cp, -1.0);
-	/* the sub-triangle's area by Van Oosterom and Strackee's formula,
-	 * accurate when it is small too (pbrt's angle sum needs a cut-off) */
-	double cpb = em_vec3_dot(cp, s->b);
-	double triple = fabs(em_vec3_dot(s->a, em_vec3_cross(s->b, cp)));
-	double den = 1 + em_vec3_dot(s->a, s->b) + cpb + em_vec3_dot(cp, s->a);
-	u[0] = clamp(2 * em_warp_atan2(triple, den) / s->area, 0, 1);
+	/* the sub-triangle's area (pbrt's angle sum needs a cut-off) */
+	double cpb = em_vec3_dot(cp, s->b), triple;
+	u[0] = clamp(solid_angle(s->a, s->b, cp, &triple) / s->area, 0, 1);
 	u[1] = 1 - cpb > 0 ? clamp((1 - em_vec3_dot(w, s->b)) / (1 - cpb), 0, 1) : 0;
 }
 
@@ -278,21 +275,30 @@ bool em_light_tri_sample(struct em_vec3 p, struct em_vec3 n, const struct em_lig
 	return sample_tri(p, n, v, &s, false, false, u, bary, pdf);
 }
 
-double em_light_tri_pdf(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
-			struct em_vec3 q)
+/* em_light_tri_pdf, with v's near directions s as in sample_tri. */
+static double tri_pdf(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
+		      struct spherical *s, bool near_known, bool is_near, struct em_vec3 q)
 {
-	struct spherical s;
-	if (!by_solid_angle(p, v, &s))
+	if (!near_known)
+		is_near = nearby(p, v, s);
+	if (!is_near || !by_direction(s))
 		return area_pdf(p, v, q);
 	if (!nonzero(n))
-		return 1 / s.area;
+		return 1 / s->area;
 	double w[4], uw[2];
 	struct em_vec3 d = em_vec3_sub(q, p);
 	if (!em_vec3_unit(&d))
 		return 0;
-	cos_weights(&s, n, w);
-	arvo_invert(&s, d, uw);
-	return bilinear_pdf(uw, w) / s.area;
+	cos_weights(s, n, w);
+	arvo_invert(s, d, uw);
+	return bilinear_pdf(uw, w) / s->area;
+}
+
+double em_light_tri_pdf(struct em_vec3 p, struct em_vec3 n, const struct em_light_tri *v,
+			struct em_vec3 q)
+{
+	struct spherical s;
+	return tri_pdf(p, n, v, &s, false, false, q);
 }
 
 double em_light_tri_psa(struct em_vec3 p, struct em_vec3 n, struct em_vec3 ng,
@@ -327,16 +333,20 @@ static const struct em_light *find(const struct em_bake *b, uint32_t tri, size_t
 }
 
 /* Whether light l has its closed form at p (normals n, ng): both the
- * sampler and the hit weight ask here, so that they always agree; s gets
- * l's directions from p when nearby (*is_near). */
+ * sampler and the hit weight ask here, so that they always agree. The
+ * cheap tests first; *near_known says whether s got l's directions from
+ * p (then *is_near, as nearby() says). */
 static bool closed_at(const struct em_bake *b, const struct em_light *l, struct em_vec3 p,
-		      struct em_vec3 n, struct em_vec3 ng, struct spherical *s, bool *is_near)
+		      struct em_vec3 n, struct em_vec3 ng, struct spherical *s, bool *near_known,
+		      bool *is_near)
 {
-	*is_near = nearby(p, &l->g, s);
 	struct em_vec3 d = em_vec3_sub(l->g.centre, p);
-	return b->nlights <= EM_LIGHT_CLOSED_MAX && *is_near && l->uniform &&
-	       em_vec3_dot(d, d) < EM_LIGHT_CLOSED_REACH * EM_LIGHT_CLOSED_REACH * l->g.l2max &&
-	       above(s, n, ng);
+	*near_known = b->nlights <= EM_LIGHT_CLOSED_MAX && l->uniform &&
+		      em_vec3_dot(d, d) < EM_LIGHT_CLOSED_REACH * EM_LIGHT_CLOSED_REACH * l->g.l2max;
+	if (!*near_known)
+		return false;
+	*is_near = nearby(p, &l->g, s);
+	return *is_near && above(s, n, ng);
 }
 
 bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n,
@@ -359,21 +369,24 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 	s->closed = false;
 	s->tri = b->lights[lo].tri;
 	s->pdf = 0;
+	s->ke = NULL;
+	/* the lights' directions from p, where closed_at found them */
 	struct spherical sp[EM_LIGHT_CLOSED_MAX];
-	bool sp_near = false, known = b->nlights <= EM_LIGHT_CLOSED_MAX, exact = false;
+	bool near_known[EM_LIGHT_CLOSED_MAX] = { false }, is_near[EM_LIGHT_CLOSED_MAX];
+	bool exact = false;
 	double psa_lo = 0; /* Lambert's, to check the exact sampler's against */
-	if (known) {
+	if (b->nlights <= EM_LIGHT_CLOSED_MAX) {
 		/* the closed form of every light that has one here, summed:
 		 * one light's alone, over its pick's probability, would be as
 		 * noisy as the pick (two triangles of a quad seen very
 		 * differently) */
 		double share[EM_LIGHT_CLOSED_MAX], psa[EM_LIGHT_CLOSED_MAX], total = 0, mass = 0,
 		       before = 0;
-		bool is_near[EM_LIGHT_CLOSED_MAX], closed[EM_LIGHT_CLOSED_MAX];
+		bool closed[EM_LIGHT_CLOSED_MAX];
 		for (size_t i = 0; i < b->nlights; i++) {
 			const struct em_light *li = &b->lights[i];
 			share[i] = 0;
-			closed[i] = closed_at(b, li, p, n, ng, &sp[i], &is_near[i]);
+			closed[i] = closed_at(b, li, p, n, ng, &sp[i], &near_known[i], &is_near[i]);
 			if (!closed[i])
 				continue;
 			psa[i] = projected_solid_angle(&sp[i], n);
@@ -385,7 +398,6 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 			mass += power;
 			before += i < lo ? power : 0;
 		}
-		sp_near = is_near[lo];
 		s->closed = closed[lo];
 		if (closed[lo] && total > 0) {
 			/* the closed lights keep their power's share of the
@@ -410,7 +422,6 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 			psa_lo = psa[lo];
 			pick = mass * share[lo] / total;
 			s->tri = b->lights[lo].tri;
-			sp_near = is_near[lo];
 		}
 	}
 	const struct em_light *l = &b->lights[lo];
@@ -429,10 +440,14 @@ bool em_light_sample(const struct em_bake *b, struct em_vec3 p, struct em_vec3 n
 		if (drawn)
 			pdf = em_vec3_dot(n, w) / psa;
 		else /* ill-conditioned there: the cosine roughly */
-			drawn = sample_tri(p, n, &l->g, &sp[lo], true, sp_near, u, s->bary, &pdf);
+			drawn = sample_tri(p, n, &l->g, &sp[lo], true, true, u, s->bary, &pdf);
 	} else {
-		drawn = sample_tri(p, n, &l->g, &sp[known ? lo : 0], known, sp_near, u, s->bary, &pdf);
+		bool known = lo < EM_LIGHT_CLOSED_MAX && near_known[lo];
+		struct spherical own;
+		drawn = sample_tri(p, n, &l->g, known ? &sp[lo] : &own, known,
+				   known && is_near[lo], u, s->bary, &pdf);
 	}
+	s->ke = l->uniform ? l->ke : NULL;
 	if (!drawn)
 		return s->closed_form[0] > 0 || s->closed_form[1] > 0 || s->closed_form[2] > 0;
 	s->q = tri_point(l->g.v, s->bary);
@@ -456,9 +471,9 @@ double em_light_hit_weight(const struct em_bake *b, struct em_vec3 p, struct em_
 	if (!l)
 		return 1; /* no light sample finds it: all of it is the BSDF's */
 	struct spherical s;
-	bool is_near;
-	if (closed_at(b, l, p, n, ng, &s, &is_near))
+	bool near_known, is_near = false;
+	if (closed_at(b, l, p, n, ng, &s, &near_known, &is_near))
 		return 0; /* the closed form has counted it */
-	double pl = pick_probability(b, i) * em_light_tri_pdf(p, n, &l->g, q);
+	double pl = pick_probability(b, i) * tri_pdf(p, n, &l->g, &s, near_known, is_near, q);
 	return pdf_bsdf * pdf_bsdf / (pdf_bsdf * pdf_bsdf + pl * pl);
 }

@@ -107,6 +107,8 @@ struct em_light_sample {
 	double pdf;            /* the pick's probability times the point's pdf;
 				* 0: no point, only closed_form */
 	bool closed;           /* tri's light is in closed_form */
+	const double *ke;      /* tri's emission when the same all over it,
+				* else NULL (map_Ke: look it up at bary) */
 	double closed_form[3]; /* sum of projected solid angle times Ke */
 };
 

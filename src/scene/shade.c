@@ -202,7 +202,10 @@ static void direct(const struct em_bake *b, const struct surf *s, struct em_vec3
 	else
 		return;
 	double ke[3];
-	emission_of(b, ls.tri, ls.bary[0], ls.bary[1], ke);
+	if (ls.ke)
+		memcpy(ke, ls.ke, sizeof ke);
+	else
+		emission_of(b, ls.tri, ls.bary[0], ls.bary[1], ke);
 	for (int k = 0; k < 3; k++)
 		L[k] += beta[k] * s->kd[k] * ke[k] * f;
 }
@@ -259,10 +262,11 @@ void em_shade_path(const struct em_bake *b, const struct em_ray *primary,
 			if (max3(s.kd) <= 0)
 				return;
 			double ul[2], ub[2];
-			em_qmc_pair(&pt, d + DIM_LIGHT, ul);
-			em_qmc_pair(&pt, d + DIM_BSDF, ub);
-			if (b->nlights)
+			if (b->nlights) {
+				em_qmc_pair(&pt, d + DIM_LIGHT, ul);
 				direct(b, &s, o, uq[0], ul, beta, depth == b->o.max_bounces, L, rays);
+			}
+			em_qmc_pair(&pt, d + DIM_BSDF, ub);
 			nd = em_warp_cosine(s.n, ub);
 			double cn = em_vec3_dot(s.n, nd);
 			pdf_bsdf = (cn > 0 ? cn : 0) / EM_PI;
