@@ -83,13 +83,20 @@ uint32_t em_progressive_valid(const struct em_layout_geom *g,
 	return v;
 }
 
+/* The sample variance of n samples of sum s and sum of squares q (n > 1),
+ * not below 0 for rounding. */
+static double variance(double s, double q, uint32_t n)
+{
+	return fmax(0.0, (q - s * (s / n)) / (n - 1));
+}
+
 double em_progressive_rse(double s, double q, uint32_t n)
 {
 	if (s == 0 && q == 0)
 		return 0;
 	if (n < 2)
 		return (double)INFINITY;
-	double m = s / n, var = fmax(0.0, (q - s * m) / (n - 1));
+	double m = s / n, var = variance(s, q, n);
 	if (var == 0)
 		return 0;
 	return m > 0 ? sqrt(var / n) / m : (double)INFINITY;
@@ -134,7 +141,7 @@ static void store(const struct acc *t, double k, float *m, float *e)
 		double mu = t->s[ch] / t->n;
 		m[ch] = (float)(mu * k);
 		if (e && t->n > 1) {
-			double var = fmax(0.0, (t->q[ch] - t->s[ch] * mu) / (t->n - 1));
+			double var = variance(t->s[ch], t->q[ch], t->n);
 			e[ch] = (float)(sqrt(var / t->n) * k);
 		}
 	}

@@ -32,8 +32,7 @@ struct em_resample_stream {
 static enum em_err run(struct em_resample_stream *s, int y0, int n, float *buf)
 {
 	double t0 = em_clock_now();
-	enum em_err e = s->fn ? s->fn(s->ctx, s->y_offset + y0, n, buf)
-			      : em_resample_rows(s->src, s->g, s->o, s->y_offset + y0, n, buf);
+	enum em_err e = s->fn(s->ctx, s->y_offset + y0, n, buf);
 	double dt = em_clock_now() - t0;
 	pthread_mutex_lock(&s->mu);
 	s->seconds += dt;
@@ -84,6 +83,13 @@ static enum em_err open_stream(struct em_resample_stream **out,
 	return EM_OK;
 }
 
+/* The resampler as the stream's row producer (ctx: the stream). */
+static enum em_err resample_fn(void *ctx, int y0, int n, float *buf)
+{
+	const struct em_resample_stream *s = ctx;
+	return em_resample_rows(s->src, s->g, s->o, y0, n, buf);
+}
+
 enum em_err em_resample_stream_open(struct em_resample_stream **out,
 				    const struct em_source *src,
 				    const struct em_layout_geom *g,
@@ -95,6 +101,8 @@ enum em_err em_resample_stream_open(struct em_resample_stream **out,
 		s->src = src;
 		s->g = g;
 		s->o = o;
+		s->fn = resample_fn;
+		s->ctx = s;
 	}
 	return open_stream(out, s, y_offset, height, g->width);
 }

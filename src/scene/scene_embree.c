@@ -214,11 +214,12 @@ static void trace1(const struct em_scene *s, struct RTCIntersectContext *ctx,
 	h->ng[2] = rh->hit.Ng_z;
 }
 
-static void context_incoherent(struct RTCIntersectContext *ctx)
+/* A context for rays of one kind (flags), with denormals flushed. */
+static void context(struct RTCIntersectContext *ctx, enum RTCIntersectContextFlags flags)
 {
 	ftz_daz();
 	rtcInitIntersectContext(ctx);
-	ctx->flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+	ctx->flags = flags;
 }
 
 void em_scene_intersect(const struct em_scene *s, int n,
@@ -227,14 +228,12 @@ void em_scene_intersect(const struct em_scene *s, int n,
 {
 	struct RTCIntersectContext ctx;
 	if (coherent) {
-		ftz_daz();
-		rtcInitIntersectContext(&ctx);
-		ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+		context(&ctx, RTC_INTERSECT_CONTEXT_FLAG_COHERENT);
 		for (int i = 0; i < n; i += 16)
 			trace16(s, &ctx, n - i < 16 ? n - i : 16, rays + i, hits + i);
 		return;
 	}
-	context_incoherent(&ctx);
+	context(&ctx, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
 	for (int i = 0; i < n; i++) {
 		const struct em_ray *r = &rays[i];
 		struct RTCRayHit rh;
@@ -249,7 +248,7 @@ void em_scene_intersect1(const struct em_scene *s, struct em_vec3 org, struct em
 {
 	struct RTCIntersectContext ctx;
 	struct RTCRayHit rh;
-	context_incoherent(&ctx);
+	context(&ctx, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
 	ray_set(&rh.ray, (float)org.x, (float)org.y, (float)org.z, (float)dir.x, (float)dir.y,
 		(float)dir.z, 0.0f, INFINITY);
 	trace1(s, &ctx, &rh, h);
@@ -259,8 +258,7 @@ bool em_scene_occluded(const struct em_scene *s, const struct em_ray *r)
 {
 	struct RTCIntersectContext ctx;
 	struct RTCRay ray;
-	ftz_daz();
-	rtcInitIntersectContext(&ctx);
+	context(&ctx, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
 	ray_set(&ray, r->org[0], r->org[1], r->org[2], r->dir[0], r->dir[1], r->dir[2],
 		r->tnear, r->tfar);
 	rtcOccluded1(s->scene, &ctx, &ray);
