@@ -73,10 +73,16 @@ void em_bake_free(struct em_bake *b);
  * allocated atomics, the one shared update progressive.h allows).
  * Primary rays go to Embree as coherent packets of up to 64. */
 void em_bake_source(const struct em_bake *b, struct em_keyed_source *src);
-/* Driver options for b's source: em_progressive_opts_init, then the
- * bake's spp (its default resolved), its seed, and centre for a bake of
- * 1 spp (one ray through each texel's centre). The caller sets first,
- * noise, seconds, scale and progress after. */
+/* The samples per texel o asks for: its spp, or the default of its shade
+ * mode (16 for path, 4 otherwise). */
+uint32_t em_bake_opts_spp(const struct em_bake_opts *o);
+/* Driver options for a bake of spp samples per texel with seed:
+ * em_progressive_opts_init, then spp, seed, and centre for a bake of 1
+ * spp (one ray through each texel's centre); what merge rebuilds from a
+ * shard's record too. The caller sets first, noise, seconds, scale and
+ * progress after. */
+void em_bake_driver_opts(uint32_t spp, uint64_t seed, struct em_progressive_opts *po);
+/* em_bake_driver_opts for b's own spp (em_bake_opts_spp) and seed. */
 void em_bake_progressive_opts(const struct em_bake *b, struct em_progressive_opts *po);
 
 /* Radiance arriving at org from unit direction dir, path-traced (as the

@@ -96,17 +96,13 @@ struct em_render_opts {
 	int spp;                /* reference and truth: samples a pixel (64) */
 	uint64_t seed;          /* of the pixels' sequences (1) */
 	int face;               /* the prefiltered level's face edge; 0: GGX's
-				 * by roughness (em_render_ggx_face),
+				 * by roughness (2 texels across the lobe,
+				 * 8..256, at most the input's face),
 				 * Lambert's 64 */
 };
 
 /* Defaults as noted; view of em_camera_init at 512 x 512. */
 void em_render_opts_init(struct em_render_opts *o);
-
-/* The GGX level's face edge for roughness r over an input of face edge
- * in_face: wide enough for the lobe to span a few texels, at most 256 and
- * at most in_face, at least 8. */
-int em_render_ggx_face(double r, int in_face);
 
 struct em_render;
 

@@ -434,7 +434,7 @@ static int run_bake(int argc, char **argv)
 				       "--time stop at other samples on each machine");
 	if (b.shards && (b.out.format != EM_FORMAT_EXR || b.out.to == EM_LAYOUT_FACES))
 		return cli_usage_error("bake", "'%s': a shard is one OpenEXR file", b.out.path);
-	if (b.shards > (b.bo.spp ? b.bo.spp : b.bo.shade == EM_SHADE_PATH ? 16 : 4))
+	if (b.shards > em_bake_opts_spp(&b.bo))
 		return cli_usage_error("bake", "'%ld/%ld': more shards than samples per "
 				       "texel", b.shard, b.shards);
 	if (b.shards)

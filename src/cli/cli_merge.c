@@ -130,10 +130,7 @@ static int check_geom(const struct merge *m, struct em_layout_geom *g,
 		em_error("'%s': bad bake record: its layout, size, spp or seed", s->path);
 		return EM_EXIT_FAIL;
 	}
-	em_progressive_opts_init(po);
-	po->seed = seed;
-	po->spp = (uint32_t)spp;
-	po->centre = spp == 1; /* as em_bake_progressive_opts */
+	em_bake_driver_opts((uint32_t)spp, seed, po);
 	for (int i = 0; i < m->n; i++)
 		if (m->s[i].img.width != g->width || m->s[i].img.height != g->height) {
 			em_error("'%s': %dx%d, but its record says %s size %d (%dx%d)",

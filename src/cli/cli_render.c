@@ -105,7 +105,6 @@ static int parse_size(struct render *r, const char *arg)
 	if (x && (size_t)(x - arg) < sizeof w) {
 		snprintf(w, sizeof w, "%.*s", (int)(x - arg), arg);
 		if (cli_parse_long(w, &r->w) == EM_OK && cli_parse_long(x + 1, &r->h) == EM_OK &&
-		    r->w >= 1 && r->h >= 1 && r->w <= EM_IMAGE_MAX_DIM && r->h <= EM_IMAGE_MAX_DIM &&
 		    em_image_check_size(r->w, r->h, 0) == EM_OK) {
 			r->size_set = true;
 			return EM_EXIT_OK;
@@ -244,7 +243,6 @@ static int check(struct render *r)
 	if (em_view_init(&r->ro.view, &r->cam, (int)r->w, (int)r->h) != EM_OK)
 		return cli_usage_error(c, "render: the view does not fit the camera");
 	r->out.wo.alpha = r->ro.bg == EM_BG_NONE;
-	r->out.wo.exr_envmap = -1;
 	if (!r->out.quiet) {
 		bool placed = r->truth || r->ro.proxy; /* scene units matter */
 		unused(r->origin_set, placed, "--origin", "--truth or --proxy");

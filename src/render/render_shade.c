@@ -20,7 +20,10 @@
 #define LAMBERT_FACE 64
 #define LAMBERT_BASE 128
 
-int em_render_ggx_face(double r, int in_face)
+/* The GGX level's face edge for roughness r over an input of face edge
+ * in_face: wide enough for the lobe to span a few texels, at most 256 and
+ * at most in_face, at least 8. */
+static int ggx_face(double r, int in_face)
 {
 	/* the lobe's width is about alpha radians; a face texel spans about
 	 * (pi / 2) / face: some 2 texels across the lobe */
@@ -134,7 +137,7 @@ enum em_err em_render_shade_init(struct em_render *r)
 	dfg_table(m->roughness, r->dfg);
 	if (m->roughness == 0.0)
 		return EM_OK; /* a polished ball: the map itself, as the mirror */
-	int face = r->o.face > 0 ? r->o.face : em_render_ggx_face(m->roughness, in_face);
+	int face = r->o.face > 0 ? r->o.face : ggx_face(m->roughness, in_face);
 	int base = 2 * face < in_face ? 2 * face : in_face;
 	return prefiltered(r, EM_BRDF_GGX, face, base);
 }
@@ -170,12 +173,14 @@ void em_render_shade_map(const struct em_render *r, struct em_vec3 p, struct em_
 			 struct em_render_tap *tap)
 {
 	const struct em_mat *m = &r->o.mat;
-	*tap = (struct em_render_tap){ r->map, EM_FILTER_AREA, em_render_parallax(r, p, refl),
-				       (float)fp, { m->color[0], m->color[1], m->color[2] } };
+	/* the direction the map is read along, through the proxy once */
+	struct em_vec3 d = refl;
+	*tap = (struct em_render_tap){ r->map, EM_FILTER_AREA, d, (float)fp,
+				       { m->color[0], m->color[1], m->color[2] } };
 	if (m->kind == EM_MAT_LAMBERT) {
 		tap->s = r->level;
 		tap->f = EM_FILTER_BILINEAR;
-		tap->d = em_render_parallax(r, p, n);
+		d = n;
 	} else if (m->kind == EM_MAT_GGX) {
 		/* the lobe leans from R towards n as it widens (off-specular
 		 * peak): its dominant direction, mix(R, n, alpha) as Filament
@@ -183,7 +188,7 @@ void em_render_shade_map(const struct em_render *r, struct em_vec3 p, struct em_
 		double a = m->roughness * m->roughness;
 		struct em_vec3 dom = em_vec3_add(em_vec3_scale(refl, 1.0 - a), em_vec3_scale(n, a));
 		if (em_vec3_normalize(&dom))
-			tap->d = em_render_parallax(r, p, dom);
+			d = dom;
 		if (r->level) {
 			tap->s = r->level;
 			tap->f = EM_FILTER_BILINEAR;
@@ -198,6 +203,7 @@ void em_render_shade_map(const struct em_render *r, struct em_vec3 p, struct em_
 		for (int c = 0; c < 3; c++)
 			tap->k[c] = m->color[c] * x + y;
 	}
+	tap->d = em_render_parallax(r, p, d);
 }
 
 void em_render_map_radiance(const void *ctx, struct em_vec3 org, struct em_vec3 dir,

@@ -166,12 +166,22 @@ void em_bake_trace(const struct em_bake *b, struct em_vec3 org, struct em_vec3 d
 	atomic_fetch_add_explicit(&b->count->rays, count, memory_order_relaxed);
 }
 
-void em_bake_progressive_opts(const struct em_bake *b, struct em_progressive_opts *po)
+uint32_t em_bake_opts_spp(const struct em_bake_opts *o)
+{
+	return (uint32_t)(o->spp ? o->spp : o->shade == EM_SHADE_PATH ? 16 : 4);
+}
+
+void em_bake_driver_opts(uint32_t spp, uint64_t seed, struct em_progressive_opts *po)
 {
 	em_progressive_opts_init(po);
-	po->spp = (uint32_t)(b->o.spp ? b->o.spp : b->o.shade == EM_SHADE_PATH ? 16 : 4);
-	po->seed = b->o.seed;
-	po->centre = po->spp == 1;
+	po->spp = spp;
+	po->seed = seed;
+	po->centre = spp == 1;
+}
+
+void em_bake_progressive_opts(const struct em_bake *b, struct em_progressive_opts *po)
+{
+	em_bake_driver_opts(em_bake_opts_spp(&b->o), b->o.seed, po);
 }
 
 struct em_vec3 em_bake_origin(const struct em_bake *b)
