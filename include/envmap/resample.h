@@ -75,10 +75,12 @@ enum em_err em_resample_stream_open(struct em_resample_stream **out,
 				    int y_offset, int height);
 /* The same read-ahead over another producer of a width-wide target's
  * rows: fn(ctx, y, n, buf) fills rows y .. y + n - 1 (y_offset added)
- * into buf, on the stream's own thread (one call at a time). */
+ * into buf, on the stream's own thread (one call at a time), with an
+ * OpenMP team of `threads` there (0: the caller's team size; one fewer
+ * leaves the writer a core of its own). */
 typedef enum em_err (*em_rows_fn)(void *ctx, int y0, int n, float *buf);
 enum em_err em_rows_stream_open(struct em_resample_stream **out, em_rows_fn fn,
-				void *ctx, int width, int y_offset, int height);
+				void *ctx, int width, int y_offset, int height, int threads);
 /* An em_rows getter (ctx = the stream): the returned rows stay valid
  * until the next call. */
 const float *em_resample_stream_get(void *stream, int y0, int n, float *scratch,

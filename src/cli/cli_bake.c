@@ -352,7 +352,7 @@ static int run(struct bake *b)
 	if (tr.whole.px)
 		em_rows_from_image(&rows, &tr.whole);
 	else if (rc == EM_EXIT_OK &&
-		 em_rows_stream_open(&ahead, trace_rows, &tr, g.width, 0, g.height) == EM_OK)
+		 em_rows_stream_open(&ahead, trace_rows, &tr, g.width, 0, g.height, 0) == EM_OK)
 		rows = (struct em_rows){ g.width, g.height, em_resample_stream_get, ahead };
 	else if (rc == EM_EXIT_OK)
 		rc = cli_diag_error(NULL, b->out.path, EM_ERR_NOMEM);

@@ -337,16 +337,9 @@ static int run_sheet(struct render *r)
  * cores with it, and its threads spin at every band's barrier while the
  * writer has a member preempted (1024x1024 ggx:0.5 on 2 cores: up to
  * 1.1 s of CPU for 0.2 s of work). */
-struct bands {
-	struct em_render *r;
-	int threads;
-};
-
 static enum em_err render_rows(void *ctx, int y0, int n, float *buf)
 {
-	const struct bands *b = ctx;
-	omp_set_num_threads(b->threads);
-	return em_render_rows(b->r, y0, n, buf);
+	return em_render_rows(ctx, y0, n, buf);
 }
 
 static int run_one(struct render *r)
@@ -382,13 +375,12 @@ static int run_one(struct render *r)
 	double t1 = em_clock_now(), render_s = 0.0;
 	int w = r->ro.view.width, h = r->ro.view.height;
 	struct em_resample_stream *ahead = NULL;
-	struct bands bands = { NULL, omp_get_max_threads() > 1 ? omp_get_max_threads() - 1 : 1 };
+	int team = omp_get_max_threads() > 1 ? omp_get_max_threads() - 1 : 1;
 	if (rc == EM_EXIT_OK) {
 		enum em_err e = em_render_create(&ren, &r->ro, m.sampler, have_obj ? &obj : NULL,
 						 bake);
-		bands.r = ren;
 		if (e == EM_OK)
-			e = em_rows_stream_open(&ahead, render_rows, &bands, w, 0, h);
+			e = em_rows_stream_open(&ahead, render_rows, ren, w, 0, h, team);
 		if (e != EM_OK) {
 			em_error("'%s': %s", have_obj ? r->object : r->nmaps ? r->maps[0] : r->truth,
 				 em_err_str(e));

@@ -65,16 +65,17 @@ static void *worker(void *arg)
 	return NULL;
 }
 
+/* threads: the worker's team size, 0 for the caller's */
 static enum em_err open_stream(struct em_resample_stream **out,
 			       struct em_resample_stream *s, int y_offset, int height,
-			       int width)
+			       int width, int threads)
 {
 	if (!s)
 		return EM_ERR_NOMEM;
 	s->y_offset = y_offset;
 	s->height = height;
 	s->width = width;
-	s->threads = omp_get_max_threads();
+	s->threads = threads > 0 ? threads : omp_get_max_threads();
 	pthread_mutex_init(&s->mu, NULL);
 	pthread_cond_init(&s->cv, NULL);
 	/* without a thread, the stream still works, synchronously */
@@ -104,18 +105,18 @@ enum em_err em_resample_stream_open(struct em_resample_stream **out,
 		s->fn = resample_fn;
 		s->ctx = s;
 	}
-	return open_stream(out, s, y_offset, height, g->width);
+	return open_stream(out, s, y_offset, height, g->width, 0);
 }
 
 enum em_err em_rows_stream_open(struct em_resample_stream **out, em_rows_fn fn,
-				void *ctx, int width, int y_offset, int height)
+				void *ctx, int width, int y_offset, int height, int threads)
 {
 	struct em_resample_stream *s = calloc(1, sizeof *s);
 	if (s) {
 		s->fn = fn;
 		s->ctx = ctx;
 	}
-	return open_stream(out, s, y_offset, height, width);
+	return open_stream(out, s, y_offset, height, width, threads);
 }
 
 /* Waits for the worker's job; true when it held rows [y0, y0 + n). */
