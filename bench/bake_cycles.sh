@@ -70,23 +70,21 @@ scene=$sph/sphere.obj probe=0,0,0 spp=8
 paths=$((512 * 256 * spp))
 trace() { sed -n 's/.* trace \([0-9.]*\) s.*/\1/p' "$dir/stats"; }
 ours=1e9 wall=1e9 t1=1e9 t2=1e9 samp=1e9
-for i in 1 2; do
+# the scaling's two timings alone vary by 10-20% from run to run on this
+# shared machine (the CPU time does not: 6.06 s on one thread, 6.15 s on
+# two): a third pair of runs for them, best of three each
+for i in 1 2 3; do
 	bake "$dir/sphere.exr" --spp $spp --stats 2> "$dir/stats"
-	ours=$(best "$ours" "$bake_wall")
 	t2=$(best "$t2" "$(trace)")
-	cycles "$dir/sphere-cycles.exr" $spp --importer new
-	samp=$(best "$samp" "$cycles_sampling")
-	wall=$(best "$wall" "$cycles_wall")
+	[ "$i" = 3 ] || {
+		ours=$(best "$ours" "$bake_wall")
+		cycles "$dir/sphere-cycles.exr" $spp --importer new
+		samp=$(best "$samp" "$cycles_sampling")
+		wall=$(best "$wall" "$cycles_wall")
+	}
 	bake "$dir/sphere.exr" --spp $spp --stats --threads 1 2> "$dir/stats"
 	t1=$(best "$t1" "$(trace)")
 done
-# the scaling's two timings alone vary by 10-20% from run to run on this
-# shared machine (the CPU time does not: 6.06 s on one thread, 6.15 s on
-# two): a third pair of runs, best of three each
-bake "$dir/sphere.exr" --spp $spp --stats 2> "$dir/stats"
-t2=$(best "$t2" "$(trace)")
-bake "$dir/sphere.exr" --spp $spp --stats --threads 1 2> "$dir/stats"
-t1=$(best "$t1" "$(trace)")
 awk -v p=$paths -v s=$spp -v e="$ours" -v t="$t2" -v c="$samp" -v w="$wall" 'BEGIN {
 	printf "3. paths/s, 1M-triangle lit sphere, 512x256, %d spp: path tracing alone envmap %.3f M (trace %.2f s), Cycles %.3f M (sampling %.2f s): %.2fx; whole processes %.2f s and %.2f s: %.2fx\n",
 		s, p / t / 1e6, t, p / c / 1e6, c, c / t, e, w, w / e }'

@@ -5,6 +5,7 @@
 #define ENVMAP_TEST_LIGHT_FIXTURES_H
 
 #include <math.h>
+#include <stdint.h>
 
 #include "envmap/vec.h"
 
@@ -35,6 +36,13 @@ static inline double lambert(struct em_vec3 p, struct em_vec3 n, const struct em
 		e += theta * em_vec3_dot(n, g);
 	}
 	return fabs(e) / 2;
+}
+
+/* The next of a 64-bit LCG's numbers at *z, in [0, 1) (53 bits). */
+static inline double lcg01(uint64_t *z)
+{
+	*z = *z * 6364136223846793005u + 1442695040888963407u;
+	return (double)(*z >> 11) * 0x1p-53;
 }
 
 #endif

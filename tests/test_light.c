@@ -16,7 +16,6 @@
 #include "envmap/bake.h"
 #include "envmap/obj.h"
 #include "envmap/qmc.h"
-#include "envmap/warp.h"
 
 
 /* Where the sampler is tested: next to the triangle (by direction), over
@@ -128,10 +127,8 @@ static void light_tri_sample__awkward_triangles_and_points__finite_or_refused(vo
 	int taken = 0;
 	for (int t = 0; t < 2000; t++) {
 		double r[12];
-		for (int k = 0; k < 12; k++) {
-			z = z * 6364136223846793005u + 1442695040888963407u;
-			r[k] = (double)(z >> 11) * 0x1p-53 * 2 - 1;
-		}
+		for (int k = 0; k < 12; k++)
+			r[k] = lcg01(&z) * 2 - 1;
 		struct em_vec3 v[3] = { { r[0], r[1], r[2] }, { r[3], r[4], r[5] }, { r[6], r[7], r[8] } };
 		if (t % 4 == 1) /* a sliver */
 			v[2] = em_vec3_add(bary_point(v, 0.5, 0), em_vec3_scale(em_vec3(r[9], r[10], r[11]), 1e-7));
@@ -190,15 +187,11 @@ static double estimate(struct em_vec3 p, struct em_vec3 n, const struct em_vec3 
 static void light_tri_sample__irradiance_near_a_triangle__lambert_form_factor(void **state)
 {
 	(void)state;
-	/* receivers facing the triangle, straight and tilted (it stays above
-	 * their horizon) */
-	struct em_vec3 n[] = { { 0, 0, -1 }, { 0.3, -0.2, -1 } };
+	/* receivers facing the triangle, straight and tilted (normal_at's 1
+	 * and 2), where it stays above their horizon */
 	for (int k = 0; k < NLAMBERT; k++)
 		for (int j = 0; j < 2; j++) {
-			struct em_vec3 nn = n[j], p = points[k];
-			em_vec3_unit(&nn);
-			if (p.z < 0) /* below the triangle: face up */
-				nn = em_vec3_scale(nn, -1.0);
+			struct em_vec3 nn = normal_at(k, j + 1), p = points[k];
 			bool above = true; /* the whole triangle above its horizon */
 			for (int i = 0; i < 3; i++)
 				above = above && em_vec3_dot(nn, em_vec3_sub(tri[i], p)) > 0;
@@ -396,10 +389,8 @@ static void light_hit_weight__random_points_and_normals__zero_exactly_where_clos
 	int closed = 0, open = 0;
 	for (int i = 0; i < 20000; i++) {
 		double r[9];
-		for (int k = 0; k < 9; k++) {
-			z = z * 6364136223846793005u + 1442695040888963407u;
-			r[k] = (double)(z >> 11) * 0x1p-53;
-		}
+		for (int k = 0; k < 9; k++)
+			r[k] = lcg01(&z);
 		struct em_vec3 p = em_vec3(5 * r[0] - 1, 2 + 1.5 * (r[1] - 0.5), 2 * r[2] - 0.5);
 		struct em_vec3 n = em_vec3(r[3] - 0.5, p.y < 2 ? 1 : -1, r[4] - 0.5);
 		struct em_vec3 ng = em_vec3(n.x + 0.6 * (r[5] - 0.5), n.y, n.z + 0.6 * (r[6] - 0.5));

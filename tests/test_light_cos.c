@@ -101,14 +101,8 @@ static void light_cos_sample__by_the_pole_or_tiny__refused_or_right(void **state
 		bool ok = em_light_cos_sample(v, n, u, &w, &psa);
 		if (eps < 1e-6)
 			assert_false(ok);
-		if (ok) { /* Lambert's formula, as in lambert() but from directions */
-			double want = 0;
-			for (int k = 0; k < 3; k++) {
-				struct em_vec3 g = em_vec3_cross(v[k], v[(k + 1) % 3]);
-				double len = em_vec3_len(g);
-				want += atan2(len, em_vec3_dot(v[k], v[(k + 1) % 3])) * em_vec3_dot(n, g) / len;
-			}
-			want = fabs(want) / 2;
+		if (ok) { /* Lambert's formula for the directions from the origin */
+			double want = lambert(em_vec3(0, 0, 0), n, v);
 			if (!(fabs(psa - want) <= 1e-9 * want))
 				fail_msg("vertex %g from the pole: psa %.15g, Lambert %.15g", eps, psa, want);
 		}

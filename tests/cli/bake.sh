@@ -74,25 +74,6 @@ expect_rgb() {
 	result "$1" "$why"
 }
 
-# psnr A B: tone-mapped PSNR of diff --json in $psnr.
-psnr() {
-	psnr=
-	"$BIN" diff "$1" "$2" --json </dev/null >"$T/dj" 2>"$T/dj-err"
-	p_rc=$?
-	if [ "$p_rc" -gt 1 ] || ! psnr=$(jget psnr_tonemapped "$T/dj"); then
-		psnr=
-		setup="$setup; diff $(basename "$1") $(basename "$2") exit $p_rc: $(show "$T/dj-err")"
-		return 1
-	fi
-}
-
-# one_err NAME ERE: stderr is exactly one line, starting with
-# "envmap: 'NAME'" and matching ERE.
-one_err() {
-	P="envmap: '$1'" E=$2 awk 'NR == 1 { ok = index($0, ENVIRON["P"]) == 1 && $0 ~ ENVIRON["E"] }
-		END { exit !(ok && NR == 1) }' "$T/err"
-}
-
 # usage_err ERE: stderr is "envmap: <ERE>" and "try 'envmap bake --help'".
 usage_err() {
 	E=$1 awk 'NR == 1 { ok = $0 ~ ("^envmap: .*" ENVIRON["E"]) }

@@ -33,13 +33,6 @@ NEAR='--filter nearest'
 
 # ---- helpers ----
 
-# one_err NAME ERE: stderr ($T/err) is exactly one line, starting with
-# "envmap: 'NAME'" and matching ERE.
-one_err() {
-	P="envmap: '$1'" E=$2 awk 'NR == 1 { ok = index($0, ENVIRON["P"]) == 1 && $0 ~ ENVIRON["E"] }
-		END { exit !(ok && NR == 1) }' "$T/err"
-}
-
 # one_line ERE: stderr is exactly one line, matching ERE.
 one_line() {
 	E=$1 awk '{ ok = $0 ~ ENVIRON["E"] } END { exit !(ok && NR == 1) }' "$T/err"
@@ -50,21 +43,6 @@ usage_err() {
 	E=$1 awk 'NR == 1 { ok = $0 ~ ("^envmap: .*" ENVIRON["E"]) }
 		NR == 2 { ok2 = $0 == "try '\''envmap convert --help'\''" }
 		END { exit !(ok && ok2 && NR == 2) }' "$T/err"
-}
-
-# psnr A B [DIFF ARGS]: tone-mapped PSNR of diff --json in $psnr, the
-# JSON in $T/dj; empty (and $setup noted) on trouble (exit 2).
-psnr() {
-	p_a=$1 p_b=$2
-	shift 2
-	psnr=
-	"$BIN" diff "$p_a" "$p_b" --json "$@" </dev/null >"$T/dj" 2>"$T/dj-err"
-	p_rc=$?
-	if [ "$p_rc" -gt 1 ] || ! psnr=$(jget psnr_tonemapped "$T/dj"); then
-		psnr=
-		setup="$setup; diff $(basename "$p_a") $(basename "$p_b") exit $p_rc: $(show "$T/dj-err")"
-		return 1
-	fi
 }
 
 # at_least NAME VALUE BOUND WHAT: VALUE >= BOUND (dB), else a failure.

@@ -78,6 +78,28 @@ must() {
 # true_that 'AWK CONDITION': exit status of the condition, numbers inlined.
 true_that() { awk "BEGIN { exit !($1) }" </dev/null; }
 
+# one_err NAME ERE [AFTER]: stderr ($T/err) is exactly one line, starting
+# with "envmap: 'NAME'" (then AFTER, literally) and matching ERE.
+one_err() {
+	P="envmap: '$1'${3-}" E=$2 awk 'NR == 1 { ok = index($0, ENVIRON["P"]) == 1 && $0 ~ ENVIRON["E"] }
+		END { exit !(ok && NR == 1) }' "$T/err"
+}
+
+# psnr A B [DIFF ARGS]: tone-mapped PSNR of diff --json in $psnr, the
+# JSON in $T/dj; empty (and $setup noted) on trouble (exit 2).
+psnr() {
+	p_a=$1 p_b=$2
+	shift 2
+	psnr=
+	"$BIN" diff "$p_a" "$p_b" --json "$@" </dev/null >"$T/dj" 2>"$T/dj-err"
+	p_rc=$?
+	if [ "$p_rc" -gt 1 ] || ! psnr=$(jget psnr_tonemapped "$T/dj"); then
+		psnr=
+		setup="$setup; diff $(basename "$p_a") $(basename "$p_b") exit $p_rc: $(show "$T/dj-err")"
+		return 1
+	fi
+}
+
 # jget KEY FILE: the scalar value of "KEY" in one-line JSON (strings
 # without their quotes); fails if the key is absent.
 jget() {

@@ -21,19 +21,8 @@ start render "$@"
 DATA=$HERE/../data
 need "$DATA/city.exr" "$DATA/courtyard.exr" "$DATA/city_128x64_dwab.exr"
 F='--float --compression none'
-
-# psnr A B: the tone-mapped PSNR of two ortho renders (as sphere maps)
-# in $psnr; empty, with $setup noted, on trouble.
-psnr() {
-	psnr=
-	"$BIN" diff "$1" "$2" --from-a sphere --from-b sphere --json </dev/null >"$T/dj" 2>"$T/dj-err"
-	p_rc=$?
-	if [ "$p_rc" -gt 1 ] || ! psnr=$(jget psnr_tonemapped "$T/dj"); then
-		psnr=
-		setup="$setup; diff $(basename "$1") $(basename "$2") exit $p_rc: $(show "$T/dj-err")"
-		return 1
-	fi
-}
+# ortho renders compare as sphere maps
+S='--from-a sphere --from-b sphere'
 
 # at_least NAME VALUE MIN: a case that passes when VALUE >= MIN.
 at_least() {
@@ -54,7 +43,7 @@ for map in city courtyard; do
 	must render "$DATA/$map.exr" -o "$T/ball.exr" --camera ortho --material mirror \
 		--size 256x256 $F &&
 		must convert "$DATA/$map.exr" -o "$T/sphere.exr" --to sphere --size 256 $F &&
-		psnr "$T/ball.exr" "$T/sphere.exr"
+		psnr "$T/ball.exr" "$T/sphere.exr" $S
 	# measured 48.5 dB (city), 51.6 dB (courtyard)
 	at_least "identity: ortho mirror ball = convert --to sphere ($map)" "$psnr" 40
 done
@@ -116,9 +105,9 @@ must bake "$T/room.obj" --origin "$P" --to hcross --size 256 -o "$T/probe.exr" $
 	must render --truth "$T/room.obj" $BALL --spp 1 -o "$T/truth.exr" &&
 	must render "$T/probe.exr" $BALL -o "$T/plain.exr" &&
 	must render "$T/probe.exr" $BALL --proxy box:-2,0,-1,3,3,2 -o "$T/proxy.exr" &&
-	psnr "$T/truth.exr" "$T/plain.exr"
+	psnr "$T/truth.exr" "$T/plain.exr" $S
 plain=$psnr
-[ -n "$setup" ] || psnr "$T/truth.exr" "$T/proxy.exr"
+[ -n "$setup" ] || psnr "$T/truth.exr" "$T/proxy.exr" $S
 # measured: 16.9 dB without the proxy, 33.5 dB with it (the rest is the
 # walls' edges, sharp in the truth, filtered in the map)
 at_least "proxy: box = the room, mirror ball vs --truth" "$psnr" 30
@@ -138,13 +127,13 @@ must convert "$DATA/courtyard.exr" --to latlong --size 64 -o "$T/cy64.exr" $F &&
 	must render "$T/cy64.exr" -o "$T/ss.exr" --material lambert --size 64x64 $F &&
 	must render "$T/cy64.exr" -o "$T/mc.exr" --material lambert --size 64x64 \
 		--reference --spp 1024 $F &&
-	psnr "$T/ss.exr" "$T/mc.exr"
+	psnr "$T/ss.exr" "$T/mc.exr" $S
 at_least "reference: lambert split sum = Monte Carlo" "$psnr" 33
 setup=
 must render "$T/cy64.exr" -o "$T/ss.exr" --material ggx:0.5 --size 64x64 $F &&
 	must render "$T/cy64.exr" -o "$T/mc.exr" --material ggx:0.5 --size 64x64 \
 		--reference --spp 1024 $F &&
-	psnr "$T/ss.exr" "$T/mc.exr"
+	psnr "$T/ss.exr" "$T/mc.exr" $S
 at_least "reference: ggx 0.5 split sum near Monte Carlo" "$psnr" 18
 
 setup=

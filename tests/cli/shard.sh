@@ -119,9 +119,7 @@ refuse() {
 		cp "$KEEP" "$T/old.exr"
 		run merge "$@" -o "$target"
 		[ "$rc" = 1 ] || why="$why; exit $rc, want 1"
-		P="envmap: '$f_file': " E=$f_ere awk 'NR == 1 { ok = index($0, ENVIRON["P"]) == 1 &&
-			$0 ~ ENVIRON["E"] } END { exit !(ok && NR == 1) }' "$T/err" ||
-			why="$why; stderr $(show "$T/err")"
+		one_err "$f_file" "$f_ere" ': ' || why="$why; stderr $(show "$T/err")"
 		[ -e "$T/new.exr" ] && why="$why; an output was written"
 		cmp -s "$KEEP" "$T/old.exr" || why="$why; the existing output changed"
 		ls "$T" | grep -q '^\.' && why="$why; a temporary file was left"
