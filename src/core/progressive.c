@@ -31,6 +31,7 @@ struct tile_work {
 	uint32_t index[BATCH];
 	int texel[BATCH]; /* which of the tile's texels */
 	double rgb[3 * BATCH];
+	struct acc acc[TILE]; /* the tile's own, when no pass follows */
 };
 
 void em_progressive_opts_init(struct em_progressive_opts *o)
@@ -231,7 +232,8 @@ static bool pass(const struct em_keyed_source *src, const struct em_layout_geom 
 			int r = (int)(t / tiles_x), c0 = (int)(t % tiles_x) * TILE;
 			int n = g->width - c0 < TILE ? g->width - c0 : TILE;
 			size_t at = (size_t)r * g->width + c0;
-			uint64_t d = do_tile(src, g, o, w, acc + at, y0 + r, c0, n, target,
+			struct acc *a = acc ? acc + at : memset(w->acc, 0, sizeof w->acc);
+			uint64_t d = do_tile(src, g, o, w, a, y0 + r, c0, n, target,
 					     mean + 4 * at, error ? error + 4 * at : NULL, ts + t);
 			if (o->progress)
 				atomic_fetch_add_explicit(&o->progress->done, d,
@@ -273,11 +275,15 @@ enum em_err em_progressive_rows(const struct em_keyed_source *src,
 		return EM_ERR_INVALID;
 	size_t ntex = (size_t)g->width * (size_t)n;
 	long tiles = (long)((g->width + TILE - 1) / TILE) * n;
-	/* zeroed huge pages: a band's sums are megabytes, touched once */
-	struct acc *acc = em_big_alloc(ntex * sizeof *acc);
+	/* the sums outlive a pass only when another may follow (--noise,
+	 * --time); one pass keeps each tile's in its work area (a band's
+	 * zeroed pages were 14% of an albedo bake's time). Else zeroed huge
+	 * pages: a band's sums are megabytes, touched once */
+	bool one_pass = !(o->noise > 0) && !(o->seconds > 0);
+	struct acc *acc = one_pass ? NULL : em_big_alloc(ntex * sizeof *acc);
 	struct tile_stat *ts = malloc((size_t)tiles * sizeof *ts);
 	bool *ok = malloc((size_t)g->width * sizeof *ok);
-	if (!acc || !ts || !ok) {
+	if ((!one_pass && !acc) || !ts || !ok) {
 		em_big_free(acc, ntex * sizeof *acc);
 		free(ts);
 		free(ok);
