@@ -29,6 +29,10 @@ if ! sh "$top/tools/bench_deps.sh" >/dev/null 2>&1; then
 	exit 0
 fi
 . "$top/bench/lit_room.sh"
+if [ ! -r "$cycles_py" ]; then
+	echo "bake_cycles: skipped: no $cycles_py (the workspace's shared/tools; or set CYCLES_RENDER)"
+	exit 0
+fi
 lit_ref
 # other work on the machine skews every timing below, the thread scaling most
 echo "bake_cycles: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"

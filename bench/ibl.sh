@@ -19,7 +19,8 @@ acc=${2:-$top/build/bench/bench_ibl}
 case $acc in /*) ;; *) acc=$(pwd)/$acc ;; esac
 [ -x "$acc" ] || make -s -C "$top" "${acc#"$top"/}" >/dev/null
 cmft=$top/build/bench/cmft
-peers=${CMFT_PEER:-$top/../shared/peers/cmft}
+. "$top/bench/timing.sh"
+peers=${CMFT_PEER:-$(shared_dir)/peers/cmft}
 if [ ! -x "$cmft" ] && [ -x "$peers/build.sh" ]; then
 	mkdir -p "$top/build/bench"
 	sh "$peers/build.sh" "$cmft"
@@ -28,7 +29,6 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 cd "$dir"
 
-. "$top/bench/timing.sh"
 
 "$bin" convert "$top/tests/data/city.exr" -o in.exr --to latlong --size 1024 \
 	--filter bilinear --float --quiet

@@ -13,10 +13,10 @@ REF_SPP=${REF_SPP:-4096}
 ref=${LIT_REF:-$top/build/bench/lit-room-cycles-$REF_SPP.exr}
 qtool=${BENCH_QUALITY:-$top/build/bench/bench_quality}
 case $qtool in /*) ;; *) qtool=$(pwd)/$qtool ;; esac
-cycles_py=${CYCLES_RENDER:-$top/../shared/tools/cycles_render.py}
+. "$top/bench/timing.sh"
+cycles_py=${CYCLES_RENDER:-$(shared_dir)/tools/cycles_render.py}
 [ -x "$qtool" ] || make -s -C "$top" "${qtool#"$top"/}" >/dev/null
 
-. "$top/bench/timing.sh"
 elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.3f", b - a }'; }
 
 # cycles OUT SPP [cycles_render.py args...]: render $scene from $probe

@@ -16,13 +16,13 @@
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 bin=$(cd "$(dirname "${1:-./envmap}")" && pwd)/$(basename "${1:-./envmap}")
-data=$top/../shared/data
+. "$top/bench/timing.sh"
+data=$(shared_dir)/data
 [ -r "$data/city.exr" ] || data=$top/tests/data
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 cd "$dir"
 
-. "$top/bench/timing.sh"
 # cpu CMD...: user + system seconds of one run (what a loaded machine
 # cannot inflate as much as the wall clock)
 cpu() {
